@@ -1,0 +1,217 @@
+//! Characterisation of LTI models: natural frequency and damping of every pole (`damp`),
+//! time constants of first-order factors, and frequency-response helpers (Bode data).
+
+use num_complex::Complex64;
+
+use crate::error::{Error, Result};
+use crate::poly::Poly;
+use crate::ss::StateSpace;
+use crate::tf::TransferFunction;
+
+/// Natural frequency, damping ratio and time constant of one pole.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PoleInfo {
+    /// The pole.
+    pub pole: Complex64,
+    /// Natural frequency `ω_n = |p|` (rad/s).
+    pub wn: f64,
+    /// Damping ratio `ζ = −Re p / |p|`; 1 for a stable real pole, negative for unstable
+    /// poles, NaN for a pole at the origin (undefined there, as in python-control).
+    pub zeta: f64,
+    /// Time constant `τ = −1 / Re p` of a pole (the envelope's for a complex pair); infinite
+    /// for poles on the imaginary axis, negative for unstable poles.
+    pub time_constant: f64,
+}
+
+/// `ω_n`, `ζ` and `τ` of every pole, in the order given.
+///
+/// For a pole pair of `s² + 2ζω_n s + ω_n²` this returns that `ω_n` and `ζ` for both poles.
+///
+/// ```
+/// use dynsys::analysis::damp;
+/// use dynsys::Poly;
+/// // fin servo closed loop, La neglected, K = 100: s^2 + 361.2 s + 4500 K (4-S-5)
+/// let poles = Poly::new(&[1.0, 361.2, 450_000.0])?.roots()?;
+/// let info = damp(&poles);
+/// assert!((info[0].wn - 450_000f64.sqrt()).abs() < 1e-9);       // (4-S-3)
+/// assert!((info[0].zeta - 2.692 / 100f64.sqrt()).abs() < 1e-4);  // (4-S-4)
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn damp(poles: &[Complex64]) -> Vec<PoleInfo> {
+    poles
+        .iter()
+        .map(|&p| {
+            let wn = p.norm();
+            let zeta = if wn == 0.0 { f64::NAN } else { -p.re / wn };
+            PoleInfo {
+                pole: p,
+                wn,
+                zeta,
+                time_constant: -1.0 / p.re,
+            }
+        })
+        .collect()
+}
+
+/// `ω_n` and `ζ` of the quadratic `a s² + b s + c = a (s² + 2ζω_n s + ω_n²)`, whatever its
+/// roots: for an overdamped pair (ζ > 1) this is the pair's `ω_n = sqrt(p1 p2)` and
+/// `ζ = −(p1 + p2) / (2 ω_n)`, which [`damp`] (one real pole at a time) does not show.
+///
+/// # Errors
+/// [`Error::Invalid`] unless `p` has degree 2 with `c / a > 0` (ω_n real and non-zero).
+///
+/// ```
+/// use dynsys::{analysis::second_order, Poly};
+/// // fin servo closed loop, K = 1 (4-S-5): w_n = sqrt(4500 K), zeta = 2.692 / sqrt(K)
+/// let (wn, zeta) = second_order(&Poly::new(&[1.0, 361.2, 4500.0])?)?;
+/// assert!((wn - 4500f64.sqrt()).abs() < 1e-12);
+/// assert!((zeta - 2.692).abs() < 1e-3);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn second_order(p: &Poly) -> Result<(f64, f64)> {
+    let c = p.coeffs();
+    if p.degree() != 2 || !p.is_finite() || !(c[2] / c[0] > 0.0) {
+        return Err(Error::Invalid {
+            what: format!("second_order needs a quadratic with c / a > 0, got {p}"),
+        });
+    }
+    let wn = (c[2] / c[0]).sqrt();
+    Ok((wn, c[1] / c[0] / (2.0 * wn)))
+}
+
+/// Time constants `τ = −1/p` of the real, non-zero poles, largest first. Negative values
+/// belong to unstable poles; integrators (poles at 0) have none.
+pub fn time_constants(poles: &[Complex64]) -> Vec<f64> {
+    let mut t: Vec<f64> = poles
+        .iter()
+        .filter(|p| p.im == 0.0 && p.re != 0.0)
+        .map(|p| -1.0 / p.re)
+        .collect();
+    t.sort_by(|a, b| b.total_cmp(a));
+    t
+}
+
+/// `n` frequencies spaced evenly in log10 from `10^lo` to `10^hi` (inclusive).
+pub fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    match n {
+        0 => Vec::new(),
+        1 => vec![10f64.powf(lo)],
+        _ => (0..n)
+            .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / (n - 1) as f64))
+            .collect(),
+    }
+}
+
+/// Magnitude (dB) and phase (degrees, unwrapped) of a frequency response.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bode {
+    /// Frequencies ω (rad/s).
+    pub w: Vec<f64>,
+    /// `20 log10 |G(jω)|`.
+    pub magnitude_db: Vec<f64>,
+    /// `arg G(jω)` in degrees, unwrapped along ω (no jumps of 360°).
+    pub phase_deg: Vec<f64>,
+}
+
+/// Bode data of a frequency response `g` taken at `w`.
+pub fn bode_from_response(w: &[f64], g: &[Complex64]) -> Bode {
+    let magnitude_db = g.iter().map(|z| 20.0 * z.norm().log10()).collect();
+    let mut phase_deg = Vec::with_capacity(g.len());
+    let mut prev: Option<f64> = None;
+    for z in g {
+        let mut p = z.arg().to_degrees();
+        if let Some(q) = prev {
+            while p - q > 180.0 {
+                p -= 360.0;
+            }
+            while p - q < -180.0 {
+                p += 360.0;
+            }
+        }
+        prev = Some(p);
+        phase_deg.push(p);
+    }
+    Bode {
+        w: w.to_vec(),
+        magnitude_db,
+        phase_deg,
+    }
+}
+
+impl TransferFunction {
+    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]).
+    ///
+    /// # Errors
+    /// As [`TransferFunction::poles`].
+    pub fn damp(&self) -> Result<Vec<PoleInfo>> {
+        Ok(damp(&self.poles()?))
+    }
+
+    /// Time constants of the real non-zero poles ([`time_constants`]).
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// // fin servo armature with current feedback: 1 / (La s + Ra + K1 K2), tau_a (4-307)
+    /// let arm = TransferFunction::new(&[1.0], &[0.003, 5.0 + 10.0 * 0.5])?;
+    /// assert!((arm.time_constants()?[0] - 0.0003).abs() < 1e-15);
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`TransferFunction::poles`].
+    pub fn time_constants(&self) -> Result<Vec<f64>> {
+        Ok(time_constants(&self.poles()?))
+    }
+
+    /// Bode data at `w`.
+    pub fn bode(&self, w: &[f64]) -> Bode {
+        bode_from_response(w, &self.freq_response(w))
+    }
+}
+
+impl StateSpace {
+    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]).
+    ///
+    /// # Errors
+    /// As [`StateSpace::poles`].
+    pub fn damp(&self) -> Result<Vec<PoleInfo>> {
+        Ok(damp(&self.poles()?))
+    }
+
+    /// Time constants of the real non-zero poles ([`time_constants`]).
+    ///
+    /// # Errors
+    /// As [`StateSpace::poles`].
+    pub fn time_constants(&self) -> Result<Vec<f64>> {
+        Ok(time_constants(&self.poles()?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn damp_of_real_and_origin_poles() {
+        let d = damp(&[Complex64::new(-2.0, 0.0), Complex64::new(0.0, 0.0)]);
+        assert_eq!(d[0].wn, 2.0);
+        assert_eq!(d[0].zeta, 1.0);
+        assert_eq!(d[0].time_constant, 0.5);
+        assert!(d[1].zeta.is_nan());
+        assert_eq!(
+            time_constants(&[Complex64::new(0.0, 0.0)]),
+            Vec::<f64>::new()
+        );
+    }
+
+    #[test]
+    fn phase_unwraps() {
+        // triple integrator-like phase: -270 degrees must not wrap to +90
+        let g = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
+        let w = logspace(-2.0, 3.0, 200);
+        let b = g.bode(&w);
+        assert!((b.phase_deg.last().unwrap() + 270.0).abs() < 1.0);
+        assert!(b.phase_deg.windows(2).all(|p| p[1] <= p[0] + 1e-9));
+    }
+}

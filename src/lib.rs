@@ -1,0 +1,58 @@
+//! # dynsys — modelling of dynamic systems for control engineers
+//!
+//! Write the physics of a component, get its state equations and transfer function, linearise
+//! what is nonlinear, approximate what is delayed, and simulate it with a fast fixed-step RK4
+//! integrator. Everything builds into one LTI type, [`StateSpace`].
+//!
+//! Polynomial coefficients are written **highest power first** everywhere (as in MATLAB,
+//! python-control and scipy). Time is in seconds and units are SI unless a model says otherwise.
+//! Equation numbers like (4-208) refer to the source chapter, "modelling of dynamic systems".
+//!
+//! ## Map: chapter topic → module
+//! | topic | module |
+//! |---|---|
+//! | polynomials | [`poly`] |
+//! | transfer functions (4-209, 4-300, …) | [`tf`] |
+//! | state equations (4-208, 4-239) | [`ss`] |
+//! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
+//! | nonlinear state equations `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//!
+//! ## A taste
+//! ```
+//! use dynsys::prelude::*;
+//! // fin servo forward path with La neglected, K = 1 (4-S-2)
+//! let g = TransferFunction::new(&[9.0], &[0.002, 0.7224, 0.0])?;
+//! let cl = g.feedback(&TransferFunction::gain(1.0))?;   // s^2 + 361.2 s + 4500 (4-S-5)
+//! let (wn, zeta) = dynsys::analysis::second_order(cl.normalized().den())?;
+//! assert!((wn - 4500f64.sqrt()).abs() < 1e-9);          // (4-S-3)
+//! assert!((zeta - 2.692).abs() < 1e-3);                  // (4-S-4)
+//! let ss = cl.to_state_space()?;
+//! assert!(ss.transfer_function(0, 0)?.approx_eq(&cl, 1e-12));
+//! # Ok::<(), dynsys::Error>(())
+//! ```
+#![deny(missing_docs)]
+#![forbid(unsafe_code)]
+
+pub mod analysis;
+pub mod error;
+pub mod poly;
+pub mod sim;
+pub mod ss;
+pub mod tf;
+
+pub use error::{Error, Result};
+pub use poly::Poly;
+pub use ss::StateSpace;
+pub use tf::{FeedbackSign, TransferFunction};
+
+/// Re-exports of everything a typical user needs.
+pub mod prelude {
+    pub use crate::analysis::{PoleInfo, damp};
+    pub use crate::error::{Error, Result};
+    pub use crate::poly::Poly;
+    pub use crate::sim::{Dynamics, Scalar};
+    pub use crate::ss::StateSpace;
+    pub use crate::tf::{FeedbackSign, TransferFunction};
+    pub use nalgebra::{DMatrix, DVector};
+    pub use num_complex::Complex64;
+}

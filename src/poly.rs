@@ -1,0 +1,564 @@
+//! Real polynomials in `s`, coefficients written highest power first.
+//!
+//! `Poly` is the building block of [`TransferFunction`](crate::tf::TransferFunction). The
+//! coefficient order is the one of MATLAB, python-control and scipy: `[1.0, 361.2, 4500.0, 0.0]`
+//! is `s^3 + 361.2 s^2 + 4500 s`.
+
+use std::fmt;
+use std::ops::{Add, Mul, Neg, Sub};
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::error::{Error, Result, check_finite};
+
+/// A real polynomial, coefficients highest power first, leading zeros trimmed.
+///
+/// The zero polynomial is a value (`Poly::zero()`, degree 0, [`is_zero`](Poly::is_zero) true),
+/// not an error.
+///
+/// ```
+/// use dynsys::Poly;
+/// let p = Poly::new(&[0.0, 1.0, 361.2, 4500.0, 0.0])?; // leading zero trimmed
+/// assert_eq!(p.degree(), 3);
+/// assert_eq!(p.to_string(), "s^3 + 361.2 s^2 + 4500 s");
+/// assert_eq!(p.eval(1.0), 1.0 + 361.2 + 4500.0);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Poly {
+    /// Highest power first; never empty; first entry non-zero unless the polynomial is zero.
+    coeffs: Vec<f64>,
+}
+
+impl Poly {
+    /// Builds a polynomial from coefficients given highest power first.
+    ///
+    /// Leading zeros are trimmed; an empty slice or all zeros gives the zero polynomial.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] if a coefficient is NaN or infinite.
+    pub fn new(coeffs: &[f64]) -> Result<Poly> {
+        check_finite("polynomial coefficients", coeffs)?;
+        Ok(Poly::from_vec_unchecked(coeffs.to_vec()))
+    }
+
+    /// Internal constructor: trims, accepts any values (arithmetic may overflow to inf).
+    pub(crate) fn from_vec_unchecked(mut coeffs: Vec<f64>) -> Poly {
+        let first = coeffs.iter().position(|&c| c != 0.0);
+        match first {
+            Some(i) => {
+                coeffs.drain(..i);
+            }
+            None => coeffs = vec![0.0],
+        }
+        Poly { coeffs }
+    }
+
+    /// The zero polynomial.
+    pub fn zero() -> Poly {
+        Poly { coeffs: vec![0.0] }
+    }
+
+    /// The constant polynomial `c`.
+    pub fn constant(c: f64) -> Poly {
+        Poly::from_vec_unchecked(vec![c])
+    }
+
+    /// The polynomial `s`.
+    pub fn s() -> Poly {
+        Poly {
+            coeffs: vec![1.0, 0.0],
+        }
+    }
+
+    /// The monic polynomial with the given roots, `(s - r1)(s - r2)…`.
+    ///
+    /// Complex roots must come in conjugate pairs so that the coefficients are real; each root
+    /// with positive imaginary part is paired with the closest root of negative imaginary part.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite root; [`Error::Invalid`] when the complex roots
+    /// do not pair up into conjugates.
+    ///
+    /// ```
+    /// use dynsys::Poly;
+    /// use num_complex::Complex64;
+    /// let p = Poly::from_roots(&[Complex64::new(-1.0, 2.0), Complex64::new(-1.0, -2.0)])?;
+    /// assert_eq!(p.coeffs(), &[1.0, 2.0, 5.0]);
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn from_roots(roots: &[Complex64]) -> Result<Poly> {
+        for (index, r) in roots.iter().enumerate() {
+            if !(r.re.is_finite() && r.im.is_finite()) {
+                return Err(Error::NonFinite {
+                    what: "root".into(),
+                    index,
+                    value: if r.re.is_finite() { r.im } else { r.re },
+                });
+            }
+        }
+        let scale = roots.iter().map(|r| r.norm()).fold(0.0, f64::max);
+        let tol = 1e-10 * scale.max(f64::MIN_POSITIVE);
+        let mut upper: Vec<Complex64> = Vec::new();
+        let mut lower: Vec<Complex64> = Vec::new();
+        let mut coeffs = vec![1.0];
+        for r in roots {
+            if r.im.abs() <= tol {
+                coeffs = convolve(&coeffs, &[1.0, -r.re]);
+            } else if r.im > 0.0 {
+                upper.push(*r);
+            } else {
+                lower.push(*r);
+            }
+        }
+        if upper.len() != lower.len() {
+            return Err(Error::Invalid {
+                what: format!(
+                    "complex roots do not come in conjugate pairs ({} with positive and {} with \
+                     negative imaginary part)",
+                    upper.len(),
+                    lower.len()
+                ),
+            });
+        }
+        for r in &upper {
+            // pair with the closest conjugate among those left
+            let (k, dist) = lower
+                .iter()
+                .enumerate()
+                .map(|(k, l)| (k, (l.conj() - r).norm()))
+                .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+            if dist > 1e-6 * r.norm().max(1e-300) {
+                return Err(Error::Invalid {
+                    what: format!("root {r} has no complex-conjugate partner"),
+                });
+            }
+            let l = lower.swap_remove(k);
+            // average the pair so the quadratic is exactly real
+            let re = 0.5 * (r.re + l.re);
+            let im = 0.5 * (r.im - l.im);
+            coeffs = convolve(&coeffs, &[1.0, -2.0 * re, re * re + im * im]);
+        }
+        Ok(Poly::from_vec_unchecked(coeffs))
+    }
+
+    /// Coefficients, highest power first (`[0.0]` for the zero polynomial).
+    pub fn coeffs(&self) -> &[f64] {
+        &self.coeffs
+    }
+
+    /// Degree (0 for constants and for the zero polynomial).
+    pub fn degree(&self) -> usize {
+        self.coeffs.len() - 1
+    }
+
+    /// True for the zero polynomial.
+    pub fn is_zero(&self) -> bool {
+        self.coeffs.len() == 1 && self.coeffs[0] == 0.0
+    }
+
+    /// Leading (highest-power) coefficient.
+    pub fn leading(&self) -> f64 {
+        self.coeffs[0]
+    }
+
+    /// Coefficient of `s^k` (0 beyond the degree).
+    pub fn coeff(&self, k: usize) -> f64 {
+        let n = self.degree();
+        if k > n { 0.0 } else { self.coeffs[n - k] }
+    }
+
+    /// True if every coefficient is finite.
+    pub fn is_finite(&self) -> bool {
+        self.coeffs.iter().all(|c| c.is_finite())
+    }
+
+    /// Value at a real `s` (Horner's scheme).
+    pub fn eval(&self, s: f64) -> f64 {
+        self.coeffs.iter().fold(0.0, |acc, &c| acc * s + c)
+    }
+
+    /// Value at a complex `s` (Horner's scheme).
+    pub fn eval_complex(&self, s: Complex64) -> Complex64 {
+        self.coeffs
+            .iter()
+            .fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c)
+    }
+
+    /// The derivative `dp/ds`.
+    pub fn derivative(&self) -> Poly {
+        let n = self.degree();
+        if n == 0 {
+            return Poly::zero();
+        }
+        let c: Vec<f64> = self.coeffs[..n]
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| c * (n - i) as f64)
+            .collect();
+        Poly::from_vec_unchecked(c)
+    }
+
+    /// Multiplies every coefficient by `k`.
+    pub fn scale(&self, k: f64) -> Poly {
+        Poly::from_vec_unchecked(self.coeffs.iter().map(|c| c * k).collect())
+    }
+
+    /// The monic polynomial (leading coefficient 1); the zero polynomial stays zero.
+    pub fn monic(&self) -> Poly {
+        if self.is_zero() {
+            self.clone()
+        } else {
+            self.scale(1.0 / self.leading())
+        }
+    }
+
+    /// Number of roots at the origin (trailing zero coefficients); 0 for the zero polynomial.
+    pub fn zeros_at_origin(&self) -> usize {
+        if self.is_zero() {
+            return 0;
+        }
+        self.coeffs.iter().rev().take_while(|&&c| c == 0.0).count()
+    }
+
+    /// Divides by `s^k` (drops `k` trailing coefficients); `k` must not exceed
+    /// [`zeros_at_origin`](Poly::zeros_at_origin) for an exact result.
+    pub(crate) fn shift_down(&self, k: usize) -> Poly {
+        let n = self.coeffs.len();
+        if k >= n {
+            return Poly::zero();
+        }
+        Poly::from_vec_unchecked(self.coeffs[..n - k].to_vec())
+    }
+
+    /// The roots, each with its multiplicity (complex conjugate pairs for complex roots).
+    ///
+    /// Degree 1 and 2 use closed forms written the numerically stable way (no cancellation in
+    /// the quadratic formula). Higher degrees: roots at the origin are taken out exactly, then the
+    /// eigenvalues of the balanced companion matrix (nalgebra's real Schur form) are refined by
+    /// a few Newton steps on the polynomial, each step kept only if it reduces |p(r)|.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for non-finite coefficients, [`Error::Invalid`] for the zero
+    /// polynomial (every number is a root), [`Error::NotConverged`] if the eigenvalue iteration
+    /// fails.
+    ///
+    /// ```
+    /// use dynsys::Poly;
+    /// let r = Poly::new(&[1.0, 361.2, 4500.0])?.roots()?;
+    /// assert!((r[0].re * r[1].re - 4500.0).abs() < 1e-9);
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn roots(&self) -> Result<Vec<Complex64>> {
+        check_finite("polynomial coefficients", &self.coeffs)?;
+        if self.is_zero() {
+            return Err(Error::Invalid {
+                what: "the zero polynomial has no finite set of roots".into(),
+            });
+        }
+        let k0 = self.zeros_at_origin();
+        let mut roots = vec![Complex64::new(0.0, 0.0); k0];
+        let p = self.shift_down(k0).monic();
+        let c = p.coeffs();
+        let n = p.degree();
+        match n {
+            0 => {}
+            1 => roots.push(Complex64::new(-c[1], 0.0)),
+            2 => roots.extend(quadratic_roots(c[1], c[2])),
+            _ => {
+                let mut comp = DMatrix::<f64>::zeros(n, n);
+                for j in 0..n {
+                    comp[(0, j)] = -c[j + 1];
+                }
+                for i in 1..n {
+                    comp[(i, i - 1)] = 1.0;
+                }
+                nalgebra::linalg::balancing::balance_parlett_reinsch(&mut comp);
+                let schur = nalgebra::linalg::Schur::try_new(comp, f64::EPSILON, 10_000)
+                    .ok_or_else(|| Error::NotConverged {
+                        what: "companion-matrix eigenvalues (Schur iteration)".into(),
+                        iterations: 10_000,
+                        residual: f64::NAN,
+                    })?;
+                let dp = p.derivative();
+                for z in schur.complex_eigenvalues().iter() {
+                    roots.push(polish_root(&p, &dp, *z));
+                }
+                // polishing may break exact conjugacy; restore it
+                symmetrize_conjugates(&mut roots[k0..]);
+            }
+        }
+        Ok(roots)
+    }
+}
+
+/// Roots of s^2 + b s + c without cancellation.
+fn quadratic_roots(b: f64, c: f64) -> [Complex64; 2] {
+    let disc = b * b - 4.0 * c;
+    if disc >= 0.0 {
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        if q == 0.0 {
+            // b = 0 and c = 0
+            return [Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)];
+        }
+        let (r1, r2) = (q, c / q);
+        [Complex64::new(r1, 0.0), Complex64::new(r2, 0.0)]
+    } else {
+        let re = -0.5 * b;
+        let im = 0.5 * (-disc).sqrt();
+        [Complex64::new(re, im), Complex64::new(re, -im)]
+    }
+}
+
+fn polish_root(p: &Poly, dp: &Poly, mut z: Complex64) -> Complex64 {
+    let mut fz = p.eval_complex(z).norm();
+    for _ in 0..3 {
+        let d = dp.eval_complex(z);
+        if d.norm() == 0.0 {
+            break;
+        }
+        let cand = z - p.eval_complex(z) / d;
+        let fc = p.eval_complex(cand).norm();
+        if cand.re.is_finite() && cand.im.is_finite() && fc < fz {
+            z = cand;
+            fz = fc;
+        } else {
+            break;
+        }
+    }
+    z
+}
+
+fn symmetrize_conjugates(roots: &mut [Complex64]) {
+    let n = roots.len();
+    let mut used = vec![false; n];
+    for i in 0..n {
+        if used[i] || roots[i].im <= 0.0 {
+            continue;
+        }
+        let mut best = None;
+        let mut best_d = f64::INFINITY;
+        for j in 0..n {
+            if j != i && !used[j] && roots[j].im < 0.0 {
+                let d = (roots[j].conj() - roots[i]).norm();
+                if d < best_d {
+                    best_d = d;
+                    best = Some(j);
+                }
+            }
+        }
+        if let Some(j) = best {
+            if best_d <= 1e-6 * roots[i].norm() {
+                let re = 0.5 * (roots[i].re + roots[j].re);
+                let im = 0.5 * (roots[i].im - roots[j].im);
+                roots[i] = Complex64::new(re, im);
+                roots[j] = Complex64::new(re, -im);
+                used[i] = true;
+                used[j] = true;
+            }
+        }
+    }
+}
+
+/// Product of two coefficient vectors (highest power first).
+pub(crate) fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
+    if a.is_empty() || b.is_empty() {
+        return vec![0.0];
+    }
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, &x) in a.iter().enumerate() {
+        for (j, &y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+/// Sum of two coefficient vectors (highest power first), aligned at the constant term.
+fn add_coeffs(a: &[f64], b: &[f64], sign: f64) -> Vec<f64> {
+    let n = a.len().max(b.len());
+    let mut out = vec![0.0; n];
+    for (i, &x) in a.iter().enumerate() {
+        out[n - a.len() + i] += x;
+    }
+    for (i, &y) in b.iter().enumerate() {
+        out[n - b.len() + i] += sign * y;
+    }
+    out
+}
+
+impl Add for &Poly {
+    type Output = Poly;
+    fn add(self, rhs: &Poly) -> Poly {
+        Poly::from_vec_unchecked(add_coeffs(&self.coeffs, &rhs.coeffs, 1.0))
+    }
+}
+
+impl Sub for &Poly {
+    type Output = Poly;
+    fn sub(self, rhs: &Poly) -> Poly {
+        Poly::from_vec_unchecked(add_coeffs(&self.coeffs, &rhs.coeffs, -1.0))
+    }
+}
+
+impl Mul for &Poly {
+    type Output = Poly;
+    fn mul(self, rhs: &Poly) -> Poly {
+        Poly::from_vec_unchecked(convolve(&self.coeffs, &rhs.coeffs))
+    }
+}
+
+impl Neg for &Poly {
+    type Output = Poly;
+    fn neg(self) -> Poly {
+        self.scale(-1.0)
+    }
+}
+
+macro_rules! forward_poly_ops {
+    ($($tr:ident $m:ident),*) => {$(
+        impl $tr for Poly {
+            type Output = Poly;
+            fn $m(self, rhs: Poly) -> Poly { (&self).$m(&rhs) }
+        }
+        impl $tr<&Poly> for Poly {
+            type Output = Poly;
+            fn $m(self, rhs: &Poly) -> Poly { (&self).$m(rhs) }
+        }
+        impl $tr<Poly> for &Poly {
+            type Output = Poly;
+            fn $m(self, rhs: Poly) -> Poly { self.$m(&rhs) }
+        }
+        impl $tr<f64> for Poly {
+            type Output = Poly;
+            fn $m(self, rhs: f64) -> Poly { (&self).$m(&Poly::constant(rhs)) }
+        }
+        impl $tr<f64> for &Poly {
+            type Output = Poly;
+            fn $m(self, rhs: f64) -> Poly { self.$m(&Poly::constant(rhs)) }
+        }
+        impl $tr<Poly> for f64 {
+            type Output = Poly;
+            fn $m(self, rhs: Poly) -> Poly { (&Poly::constant(self)).$m(&rhs) }
+        }
+        impl $tr<&Poly> for f64 {
+            type Output = Poly;
+            fn $m(self, rhs: &Poly) -> Poly { (&Poly::constant(self)).$m(rhs) }
+        }
+    )*};
+}
+forward_poly_ops!(Add add, Sub sub, Mul mul);
+
+impl Neg for Poly {
+    type Output = Poly;
+    fn neg(self) -> Poly {
+        self.scale(-1.0)
+    }
+}
+
+/// Formats a coefficient the way a person writes it: shortest round-trip form.
+pub(crate) fn fmt_number(x: f64) -> String {
+    format!("{x}")
+}
+
+impl Poly {
+    /// Formats the polynomial in the variable `var` (e.g. `"s"` or `"z"`).
+    pub fn to_string_in(&self, var: &str) -> String {
+        if self.is_zero() {
+            return "0".to_string();
+        }
+        let n = self.degree();
+        let mut out = String::new();
+        for (i, &c) in self.coeffs.iter().enumerate() {
+            if c == 0.0 {
+                continue;
+            }
+            let power = n - i;
+            let mag = c.abs();
+            if out.is_empty() {
+                if c < 0.0 {
+                    out.push('-');
+                }
+            } else {
+                out.push_str(if c < 0.0 { " - " } else { " + " });
+            }
+            let term = match power {
+                0 => fmt_number(mag),
+                1 if mag == 1.0 => var.to_string(),
+                1 => format!("{} {var}", fmt_number(mag)),
+                _ if mag == 1.0 => format!("{var}^{power}"),
+                _ => format!("{} {var}^{power}", fmt_number(mag)),
+            };
+            out.push_str(&term);
+        }
+        out
+    }
+}
+
+impl fmt::Display for Poly {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.to_string_in("s"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trims_and_formats() {
+        let p = Poly::new(&[0.0, 0.0, 1.0, 361.2, 4500.0, 0.0]).unwrap();
+        assert_eq!(p.coeffs(), &[1.0, 361.2, 4500.0, 0.0]);
+        assert_eq!(p.to_string(), "s^3 + 361.2 s^2 + 4500 s");
+        assert_eq!(
+            Poly::new(&[-2.0, 0.0, -1.0]).unwrap().to_string(),
+            "-2 s^2 - 1"
+        );
+        assert!(Poly::new(&[]).unwrap().is_zero());
+        assert!(Poly::new(&[0.0, 0.0]).unwrap().is_zero());
+        assert_eq!(Poly::zero().to_string(), "0");
+        assert!(Poly::new(&[1.0, f64::NAN]).is_err());
+    }
+
+    #[test]
+    fn arithmetic_and_derivative() {
+        let a = Poly::new(&[1.0, 2.0]).unwrap();
+        let b = Poly::new(&[1.0, -2.0]).unwrap();
+        assert_eq!((&a * &b).coeffs(), &[1.0, 0.0, -4.0]);
+        assert_eq!((&a + &b).coeffs(), &[2.0, 0.0]);
+        assert_eq!((&a - &a).coeffs(), &[0.0]);
+        assert_eq!((2.0 * &a).coeffs(), &[2.0, 4.0]);
+        let p = Poly::new(&[3.0, 0.0, 2.0, 1.0]).unwrap();
+        assert_eq!(p.derivative().coeffs(), &[9.0, 0.0, 2.0]);
+        assert_eq!(p.coeff(3), 3.0);
+        assert_eq!(p.coeff(0), 1.0);
+        assert_eq!(p.coeff(7), 0.0);
+    }
+
+    #[test]
+    fn quadratic_is_stable() {
+        // roots 1e8 and 1e-8: the naive formula loses the small one entirely
+        let p = Poly::new(&[1.0, -(1e8 + 1e-8), 1.0]).unwrap();
+        let mut r: Vec<f64> = p.roots().unwrap().iter().map(|z| z.re).collect();
+        r.sort_by(f64::total_cmp);
+        assert!((r[0] - 1e-8).abs() < 1e-22);
+        assert!((r[1] - 1e8).abs() < 1e-6);
+    }
+
+    #[test]
+    fn cubic_roots_and_origin() {
+        let p = Poly::new(&[1.0, 361.2, 4500.0, 0.0]).unwrap();
+        let r = p.roots().unwrap();
+        assert_eq!(r.len(), 3);
+        assert_eq!(r[0], Complex64::new(0.0, 0.0));
+        let p = Poly::new(&[1.0, -6.0, 11.0, -6.0]).unwrap();
+        let mut r: Vec<f64> = p.roots().unwrap().iter().map(|z| z.re).collect();
+        r.sort_by(f64::total_cmp);
+        for (got, want) in r.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((got - want).abs() < 1e-13, "{got} vs {want}");
+        }
+        assert!(Poly::zero().roots().is_err());
+    }
+}

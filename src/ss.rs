@@ -1,0 +1,572 @@
+//! `StateSpace`: the one LTI type every model of the crate builds into.
+//!
+//! `dx/dt = A x + B u`, `y = C x + D u`, dense real matrices, any number of states, inputs and
+//! outputs (the dc motor of (4-208) has two inputs, voltage and load torque).
+
+use nalgebra::{DMatrix, Dyn, FullPivLU};
+use num_complex::Complex64;
+
+use crate::error::{Error, Result, check_finite};
+use crate::poly::Poly;
+use crate::tf::{FeedbackSign, TransferFunction};
+
+/// A continuous-time LTI model in state-space form, MIMO, dense.
+///
+/// Validated once by [`StateSpace::new`]; every method may then rely on the shapes
+/// `A: n×n, B: n×m, C: p×n, D: p×m` and finite entries. A model without states (`n = 0`) is a
+/// static gain `y = D u`.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use nalgebra::dmatrix;
+/// // dc motor (4-208): states (ia, wm, theta), inputs (ea, TL)
+/// let (ra, la, ki, kb, jm, bm) = (1.0, 0.01, 0.05, 0.05, 1e-4, 1e-4);
+/// let a = dmatrix![-ra / la, -kb / la, 0.0; ki / jm, -bm / jm, 0.0; 0.0, 1.0, 0.0];
+/// let b = dmatrix![1.0 / la, 0.0; 0.0, -1.0 / jm; 0.0, 0.0];
+/// let c = dmatrix![0.0, 0.0, 1.0];
+/// let d = dmatrix![0.0, 0.0];
+/// let motor = StateSpace::new(a, b, c, d)?;
+/// assert_eq!((motor.n_states(), motor.n_inputs(), motor.n_outputs()), (3, 2, 1));
+/// let theta_ea = motor.transfer_function(0, 0)?;          // (4-209)
+/// let want = TransferFunction::new(&[ki], &[la * jm, ra * jm + bm * la, kb * ki + ra * bm, 0.0])?;
+/// assert!(theta_ea.approx_eq(&want, 1e-12));
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct StateSpace {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+}
+
+fn shape(m: &DMatrix<f64>) -> (usize, usize) {
+    (m.nrows(), m.ncols())
+}
+
+fn mismatch(what: &str, expected: (usize, usize), found: (usize, usize)) -> Error {
+    Error::DimensionMismatch {
+        what: what.to_string(),
+        expected,
+        found,
+    }
+}
+
+impl StateSpace {
+    /// Builds `dx/dt = A x + B u, y = C x + D u`.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] naming the matrix whose size does not fit (A must be square,
+    /// B must have A's rows, C A's columns, D C's rows and B's columns);
+    /// [`Error::NonFinite`] naming the matrix and the (row-major) index of a NaN or infinite
+    /// entry.
+    pub fn new(
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        c: DMatrix<f64>,
+        d: DMatrix<f64>,
+    ) -> Result<StateSpace> {
+        let n = a.nrows();
+        if a.ncols() != n {
+            return Err(mismatch("matrix A (must be square)", (n, n), shape(&a)));
+        }
+        if b.nrows() != n {
+            return Err(mismatch(
+                "matrix B (must have as many rows as A)",
+                (n, b.ncols()),
+                shape(&b),
+            ));
+        }
+        if c.ncols() != n {
+            return Err(mismatch(
+                "matrix C (must have as many columns as A)",
+                (c.nrows(), n),
+                shape(&c),
+            ));
+        }
+        if d.nrows() != c.nrows() || d.ncols() != b.ncols() {
+            return Err(mismatch(
+                "matrix D (must have C's rows and B's columns)",
+                (c.nrows(), b.ncols()),
+                shape(&d),
+            ));
+        }
+        for (name, m) in [("A", &a), ("B", &b), ("C", &c), ("D", &d)] {
+            check_finite(
+                &format!("matrix {name} (row-major)"),
+                m.transpose().as_slice(),
+            )?;
+        }
+        Ok(StateSpace { a, b, c, d })
+    }
+
+    /// A static gain `y = D u` (no states).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite entry.
+    pub fn from_gain(d: DMatrix<f64>) -> Result<StateSpace> {
+        let (p, m) = shape(&d);
+        StateSpace::new(
+            DMatrix::zeros(0, 0),
+            DMatrix::zeros(0, m),
+            DMatrix::zeros(p, 0),
+            d,
+        )
+    }
+
+    /// Matrix A (n×n).
+    pub fn a(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    /// Matrix B (n×m).
+    pub fn b(&self) -> &DMatrix<f64> {
+        &self.b
+    }
+    /// Matrix C (p×n).
+    pub fn c(&self) -> &DMatrix<f64> {
+        &self.c
+    }
+    /// Matrix D (p×m).
+    pub fn d(&self) -> &DMatrix<f64> {
+        &self.d
+    }
+    /// The four matrices, consuming the model.
+    pub fn into_matrices(self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        (self.a, self.b, self.c, self.d)
+    }
+    /// Number of states n.
+    pub fn n_states(&self) -> usize {
+        self.a.nrows()
+    }
+    /// Number of inputs m.
+    pub fn n_inputs(&self) -> usize {
+        self.b.ncols()
+    }
+    /// Number of outputs p.
+    pub fn n_outputs(&self) -> usize {
+        self.c.nrows()
+    }
+
+    /// Poles: eigenvalues of A (nalgebra's real Schur form of the balanced matrix).
+    ///
+    /// Eigenvalues within `16 n ε ‖A‖` of the origin — below the backward error of the
+    /// eigenvalue computation — are returned as exactly 0, so integrators stay integrators.
+    ///
+    /// # Errors
+    /// [`Error::NotConverged`] if the Schur iteration fails.
+    pub fn poles(&self) -> Result<Vec<Complex64>> {
+        eigenvalues(&self.a)
+    }
+
+    /// True if every pole has a negative real part.
+    ///
+    /// # Errors
+    /// As [`poles`](Self::poles).
+    pub fn is_stable(&self) -> Result<bool> {
+        Ok(self.poles()?.iter().all(|p| p.re < 0.0))
+    }
+
+    /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m).
+    ///
+    /// Where A is singular, each entry is the limit `s → 0+` of its transfer function (as
+    /// [`TransferFunction::dc_gain`]): ±∞ where an integrator reaches the output, finite where
+    /// it does not (the dc motor's speed has a finite gain although its A is singular).
+    ///
+    /// # Errors
+    /// As [`transfer_function`](Self::transfer_function), used for singular A.
+    pub fn dc_gain(&self) -> Result<DMatrix<f64>> {
+        let n = self.n_states();
+        if n == 0 {
+            return Ok(self.d.clone());
+        }
+        let lu = FullPivLU::new(self.a.clone());
+        if well_conditioned(&lu) {
+            if let Some(x) = lu.solve(&self.b) {
+                return Ok(&self.d - &self.c * x);
+            }
+        }
+        let mut g = DMatrix::zeros(self.n_outputs(), self.n_inputs());
+        for i in 0..self.n_outputs() {
+            for j in 0..self.n_inputs() {
+                g[(i, j)] = self.transfer_function(i, j)?.dc_gain();
+            }
+        }
+        Ok(g)
+    }
+
+    /// `G(s) = C (sI − A)⁻¹ B + D` at a complex `s` (p×m). At a pole the entries are infinite.
+    pub fn eval(&self, s: Complex64) -> DMatrix<Complex64> {
+        let n = self.n_states();
+        let dc = self.d.map(|v| Complex64::new(v, 0.0));
+        if n == 0 {
+            return dc;
+        }
+        let mut m = self.a.map(|v| Complex64::new(-v, 0.0));
+        for i in 0..n {
+            m[(i, i)] += s;
+        }
+        let bc = self.b.map(|v| Complex64::new(v, 0.0));
+        match m.lu().solve(&bc) {
+            Some(x) => self.c.map(|v| Complex64::new(v, 0.0)) * x + dc,
+            None => DMatrix::from_element(
+                self.n_outputs(),
+                self.n_inputs(),
+                Complex64::new(f64::INFINITY, f64::INFINITY),
+            ),
+        }
+    }
+
+    /// `G(jω)` for every ω (rad/s).
+    pub fn freq_response(&self, w: &[f64]) -> Vec<DMatrix<Complex64>> {
+        w.iter()
+            .map(|&w| self.eval(Complex64::new(0.0, w)))
+            .collect()
+    }
+
+    /// The transfer function from input `input` to output `output`.
+    ///
+    /// Method (the one of scipy's `ss2tf`, with clean-up): the denominator is
+    /// `det(sI − A)`, the monic polynomial of A's eigenvalues; the numerator follows from the
+    /// identity `C_i adj(sI − A) B_j = det(sI − A + B_j C_i) − det(sI − A)`, so
+    /// `N = det(sI − (A − B_j C_i)) + (D_ij − 1) det(sI − A)`. Coefficients of N that are below
+    /// the rounding error of that difference (`16 n ε` times the coefficient magnitudes of the
+    /// two characteristic polynomials) are set to exactly zero, so a relative degree of 3 comes
+    /// out as 3 and not as tiny spurious leading terms. Eigenvalues are computed as in
+    /// [`poles`](Self::poles).
+    ///
+    /// # Errors
+    /// [`Error::IndexOutOfRange`] for a bad output or input index; [`Error::NotConverged`] if
+    /// the eigenvalue iteration fails.
+    pub fn transfer_function(&self, output: usize, input: usize) -> Result<TransferFunction> {
+        if output >= self.n_outputs() {
+            return Err(Error::IndexOutOfRange {
+                what: "output".into(),
+                index: output,
+                len: self.n_outputs(),
+            });
+        }
+        if input >= self.n_inputs() {
+            return Err(Error::IndexOutOfRange {
+                what: "input".into(),
+                index: input,
+                len: self.n_inputs(),
+            });
+        }
+        let n = self.n_states();
+        let d = self.d[(output, input)];
+        if n == 0 {
+            return TransferFunction::new(&[d], &[1.0]);
+        }
+        let bj = self.b.column(input);
+        let ci = self.c.row(output);
+        let a1 = &self.a - bj * ci;
+        let l0 = eigenvalues(&self.a)?;
+        let l1 = eigenvalues(&a1)?;
+        let p0 = Poly::from_roots(&l0)?;
+        let p1 = Poly::from_roots(&l1)?;
+        let m0 = magnitude_poly(&l0);
+        let m1 = magnitude_poly(&l1);
+        let tol = 16.0 * (n as f64) * f64::EPSILON;
+        let mut num = vec![0.0; n + 1];
+        for k in 0..=n {
+            let v = p1.coeff(n - k) + (d - 1.0) * p0.coeff(n - k);
+            let noise = tol * (m1[k] + (d - 1.0).abs() * m0[k]);
+            num[k] = if v.abs() <= noise { 0.0 } else { v };
+        }
+        TransferFunction::from_polys(Poly::new(&num)?, p0)
+    }
+
+    /// Every transfer function, `[output][input]`.
+    ///
+    /// # Errors
+    /// As [`transfer_function`](Self::transfer_function).
+    pub fn transfer_functions(&self) -> Result<Vec<Vec<TransferFunction>>> {
+        (0..self.n_outputs())
+            .map(|i| {
+                (0..self.n_inputs())
+                    .map(|j| self.transfer_function(i, j))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Series connection: the outputs of `self` drive the inputs of `other`
+    /// (`G = G_other · G_self`). States are `self`'s then `other`'s.
+    ///
+    /// `A = [[A1, 0], [B2 C1, A2]]`, `B = [[B1], [B2 D1]]`, `C = [D2 C1, C2]`, `D = D2 D1`.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if `other` has not as many inputs as `self` has outputs.
+    pub fn series(&self, other: &StateSpace) -> Result<StateSpace> {
+        if other.n_inputs() != self.n_outputs() {
+            return Err(mismatch(
+                "series: inputs of the second system (must equal outputs of the first)",
+                (self.n_outputs(), 1),
+                (other.n_inputs(), 1),
+            ));
+        }
+        let (n1, n2) = (self.n_states(), other.n_states());
+        let m = self.n_inputs();
+        let p = other.n_outputs();
+        let mut a = DMatrix::zeros(n1 + n2, n1 + n2);
+        a.view_mut((0, 0), (n1, n1)).copy_from(&self.a);
+        a.view_mut((n1, n1), (n2, n2)).copy_from(&other.a);
+        a.view_mut((n1, 0), (n2, n1))
+            .copy_from(&(&other.b * &self.c));
+        let mut b = DMatrix::zeros(n1 + n2, m);
+        b.view_mut((0, 0), (n1, m)).copy_from(&self.b);
+        b.view_mut((n1, 0), (n2, m))
+            .copy_from(&(&other.b * &self.d));
+        let mut c = DMatrix::zeros(p, n1 + n2);
+        c.view_mut((0, 0), (p, n1)).copy_from(&(&other.d * &self.c));
+        c.view_mut((0, n1), (p, n2)).copy_from(&other.c);
+        let d = &other.d * &self.d;
+        StateSpace::new(a, b, c, d)
+    }
+
+    /// Parallel connection: shared inputs, summed outputs (`G = G_self + G_other`).
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if the input or output counts differ.
+    pub fn parallel(&self, other: &StateSpace) -> Result<StateSpace> {
+        if other.n_inputs() != self.n_inputs() || other.n_outputs() != self.n_outputs() {
+            return Err(mismatch(
+                "parallel: the second system's (outputs, inputs) must equal the first's",
+                (self.n_outputs(), self.n_inputs()),
+                (other.n_outputs(), other.n_inputs()),
+            ));
+        }
+        let (n1, n2) = (self.n_states(), other.n_states());
+        let (p, m) = (self.n_outputs(), self.n_inputs());
+        let mut a = DMatrix::zeros(n1 + n2, n1 + n2);
+        a.view_mut((0, 0), (n1, n1)).copy_from(&self.a);
+        a.view_mut((n1, n1), (n2, n2)).copy_from(&other.a);
+        let mut b = DMatrix::zeros(n1 + n2, m);
+        b.view_mut((0, 0), (n1, m)).copy_from(&self.b);
+        b.view_mut((n1, 0), (n2, m)).copy_from(&other.b);
+        let mut c = DMatrix::zeros(p, n1 + n2);
+        c.view_mut((0, 0), (p, n1)).copy_from(&self.c);
+        c.view_mut((0, n1), (p, n2)).copy_from(&other.c);
+        StateSpace::new(a, b, c, &self.d + &other.d)
+    }
+
+    /// Negative feedback of `self` (forward path G1) through `h` (feedback path G2):
+    /// `u1 = r − y2`, `y2 = G2 y1`; inputs r, outputs y1, states G1's then G2's.
+    ///
+    /// # Errors
+    /// As [`feedback_with_sign`](Self::feedback_with_sign).
+    pub fn feedback(&self, h: &StateSpace) -> Result<StateSpace> {
+        self.feedback_with_sign(h, FeedbackSign::Negative)
+    }
+
+    /// Feedback with a chosen sign, `u1 = r + σ y2` (σ = −1 negative, +1 positive), computed in
+    /// state space for MIMO models.
+    ///
+    /// With `F = (I − σ D2 D1)⁻¹`, `K1 = σ F D2 C1`, `K2 = σ F C2`: `u1 = F r + K1 x1 + K2 x2`,
+    /// `A = [[A1 + B1 K1, B1 K2], [B2 (C1 + D1 K1), A2 + B2 D1 K2]]`,
+    /// `B = [[B1 F], [B2 D1 F]]`, `C = [C1 + D1 K1, D1 K2]`, `D = D1 F`.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if `h` does not map `self`'s outputs to its inputs;
+    /// [`Error::AlgebraicLoop`] if `I − σ D2 D1` is singular.
+    pub fn feedback_with_sign(&self, h: &StateSpace, sign: FeedbackSign) -> Result<StateSpace> {
+        let (p1, m1) = (self.n_outputs(), self.n_inputs());
+        if h.n_inputs() != p1 || h.n_outputs() != m1 {
+            return Err(mismatch(
+                "feedback: the feedback system's (outputs, inputs) must be the forward system's \
+                 (inputs, outputs)",
+                (m1, p1),
+                (h.n_outputs(), h.n_inputs()),
+            ));
+        }
+        let sg = sign.value();
+        let (n1, n2) = (self.n_states(), h.n_states());
+        let e = DMatrix::<f64>::identity(m1, m1) - (&h.d * &self.d) * sg;
+        let f = invert_checked(e).ok_or_else(|| Error::AlgebraicLoop {
+            what: "I − σ D2 D1 is singular in feedback".into(),
+        })?;
+        let k1 = (&f * &h.d * &self.c) * sg;
+        let k2 = (&f * &h.c) * sg;
+        let c1 = &self.c + &self.d * &k1;
+        let mut a = DMatrix::zeros(n1 + n2, n1 + n2);
+        a.view_mut((0, 0), (n1, n1))
+            .copy_from(&(&self.a + &self.b * &k1));
+        a.view_mut((0, n1), (n1, n2)).copy_from(&(&self.b * &k2));
+        a.view_mut((n1, 0), (n2, n1)).copy_from(&(&h.b * &c1));
+        a.view_mut((n1, n1), (n2, n2))
+            .copy_from(&(&h.a + &h.b * &self.d * &k2));
+        let mut b = DMatrix::zeros(n1 + n2, m1);
+        b.view_mut((0, 0), (n1, m1)).copy_from(&(&self.b * &f));
+        b.view_mut((n1, 0), (n2, m1))
+            .copy_from(&(&h.b * &self.d * &f));
+        let mut c = DMatrix::zeros(p1, n1 + n2);
+        c.view_mut((0, 0), (p1, n1)).copy_from(&c1);
+        c.view_mut((0, n1), (p1, n2)).copy_from(&(&self.d * &k2));
+        let d = &self.d * &f;
+        StateSpace::new(a, b, c, d)
+    }
+
+    /// The same model with outputs chosen by row indices of C and D (a selection, not a copy
+    /// of signals: rows may repeat).
+    ///
+    /// # Errors
+    /// [`Error::IndexOutOfRange`] for a bad index.
+    pub fn select_outputs(&self, outputs: &[usize]) -> Result<StateSpace> {
+        for &i in outputs {
+            if i >= self.n_outputs() {
+                return Err(Error::IndexOutOfRange {
+                    what: "output".into(),
+                    index: i,
+                    len: self.n_outputs(),
+                });
+            }
+        }
+        let c = self.c.select_rows(outputs);
+        let d = self.d.select_rows(outputs);
+        StateSpace::new(self.a.clone(), self.b.clone(), c, d)
+    }
+
+    /// The same model with inputs chosen by column indices of B and D.
+    ///
+    /// # Errors
+    /// [`Error::IndexOutOfRange`] for a bad index.
+    pub fn select_inputs(&self, inputs: &[usize]) -> Result<StateSpace> {
+        for &j in inputs {
+            if j >= self.n_inputs() {
+                return Err(Error::IndexOutOfRange {
+                    what: "input".into(),
+                    index: j,
+                    len: self.n_inputs(),
+                });
+            }
+        }
+        let b = self.b.select_columns(inputs);
+        let d = self.d.select_columns(inputs);
+        StateSpace::new(self.a.clone(), b, self.c.clone(), d)
+    }
+}
+
+impl TryFrom<&TransferFunction> for StateSpace {
+    type Error = Error;
+    fn try_from(g: &TransferFunction) -> Result<StateSpace> {
+        g.to_state_space()
+    }
+}
+
+/// Inverse of a square matrix, `None` if it is singular to working precision.
+pub(crate) fn invert_checked(m: DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = m.nrows();
+    if n == 0 {
+        return Some(m);
+    }
+    let lu = FullPivLU::<f64, Dyn, Dyn>::new(m);
+    if !well_conditioned(&lu) {
+        return None;
+    }
+    lu.try_inverse()
+}
+
+/// False when the smallest pivot of a full-pivoting LU is below `16 n ε` times the largest:
+/// the matrix is singular to working precision.
+pub(crate) fn well_conditioned(lu: &FullPivLU<f64, Dyn, Dyn>) -> bool {
+    let u = lu.u();
+    let n = u.nrows().min(u.ncols());
+    let diag = u.diagonal();
+    let umax = diag.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let umin = diag.iter().fold(f64::INFINITY, |a, v| a.min(v.abs()));
+    umin > 16.0 * n as f64 * f64::EPSILON * umax
+}
+
+/// Eigenvalues of a real square matrix, with those indistinguishable from 0 snapped to 0.
+pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex64>> {
+    let n = m.nrows();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let norm = m.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut bal = m.clone();
+    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut bal);
+    let schur = nalgebra::linalg::Schur::try_new(bal, f64::EPSILON, 100_000).ok_or_else(|| {
+        Error::NotConverged {
+            what: "eigenvalues (real Schur iteration)".into(),
+            iterations: 100_000,
+            residual: f64::NAN,
+        }
+    })?;
+    let snap = 16.0 * n as f64 * f64::EPSILON * norm;
+    let mut out: Vec<Complex64> = schur
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| {
+            if z.norm() <= snap {
+                Complex64::new(0.0, 0.0)
+            } else {
+                *z
+            }
+        })
+        .collect();
+    for z in &out {
+        if !(z.re.is_finite() && z.im.is_finite()) {
+            return Err(Error::NotConverged {
+                what: "eigenvalues (non-finite result)".into(),
+                iterations: 0,
+                residual: f64::NAN,
+            });
+        }
+    }
+    out.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    Ok(out)
+}
+
+/// Coefficients (highest power first) of `prod (s + |λ_i|)`: the magnitude of each
+/// characteristic-polynomial coefficient's terms, the scale of its rounding error.
+fn magnitude_poly(l: &[Complex64]) -> Vec<f64> {
+    let mut c = vec![1.0];
+    for z in l {
+        c = crate::poly::convolve(&c, &[1.0, z.norm()]);
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::dmatrix;
+
+    #[test]
+    fn validation_names_the_matrix() {
+        let e = StateSpace::new(
+            DMatrix::zeros(2, 3),
+            DMatrix::zeros(2, 1),
+            DMatrix::zeros(1, 2),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("matrix A"), "{e}");
+        let e = StateSpace::new(
+            DMatrix::zeros(2, 2),
+            DMatrix::zeros(3, 1),
+            DMatrix::zeros(1, 2),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("matrix B"), "{e}");
+        let e = StateSpace::new(
+            dmatrix![0.0, f64::NAN; 0.0, 0.0],
+            DMatrix::zeros(2, 1),
+            DMatrix::zeros(1, 2),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap_err();
+        assert!(matches!(e, Error::NonFinite { index: 1, .. }), "{e}");
+    }
+
+    #[test]
+    fn static_gain_model() {
+        let g = StateSpace::from_gain(dmatrix![2.0, 3.0]).unwrap();
+        assert_eq!(g.n_states(), 0);
+        assert_eq!(g.dc_gain().unwrap(), dmatrix![2.0, 3.0]);
+        assert_eq!(g.transfer_function(0, 1).unwrap().dc_gain(), 3.0);
+    }
+}

@@ -1,0 +1,550 @@
+//! SISO transfer functions: ratios of real polynomials in `s`.
+
+use std::fmt;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::error::{Error, Result};
+use crate::poly::Poly;
+use crate::ss::StateSpace;
+
+/// Sign of a feedback connection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum FeedbackSign {
+    /// `u = r - H y` (the default, as in every textbook block diagram).
+    #[default]
+    Negative,
+    /// `u = r + H y`.
+    Positive,
+}
+
+impl FeedbackSign {
+    /// −1 for negative feedback, +1 for positive.
+    pub fn value(self) -> f64 {
+        match self {
+            FeedbackSign::Negative => -1.0,
+            FeedbackSign::Positive => 1.0,
+        }
+    }
+}
+
+/// A SISO transfer function `G(s) = N(s) / D(s)`, coefficients highest power first.
+///
+/// Improper transfer functions (numerator degree above the denominator's) are values — the
+/// Maclaurin delay approximation (4-222) is one — but have no state-space realisation.
+/// Nothing cancels silently: `series`, `parallel` and `feedback` keep every factor.
+///
+/// Arithmetic reads like the book:
+/// ```
+/// use dynsys::prelude::*;
+/// let s = TransferFunction::s();
+/// let g = 9.0 / (&s * (0.002 * &s + 0.7224));            // fin servo, La neglected (4-S-2)
+/// let same = TransferFunction::new(&[4500.0], &[1.0, 361.2, 0.0])?;
+/// assert!(g.approx_eq(&same, 1e-12));
+/// let cl = g.feedback(&TransferFunction::gain(1.0))?;     // unity negative feedback
+/// assert!(cl.normalized().den().coeffs().iter().zip([1.0, 361.2, 4500.0])
+///     .all(|(a, b)| (a - b).abs() < 1e-9 * b.abs().max(1.0)));
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+///
+/// Dividing by the zero transfer function with `/` gives a value with non-finite
+/// coefficients (as `1.0 / 0.0` gives `inf` for `f64`); every method that computes from the
+/// coefficients then returns [`Error::NonFinite`]. [`checked_div`](Self::checked_div) returns
+/// the error at once.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct TransferFunction {
+    num: Poly,
+    den: Poly,
+}
+
+impl TransferFunction {
+    /// `num / den`, both given highest power first.
+    ///
+    /// # Errors
+    /// [`Error::Empty`] for an empty denominator, [`Error::ZeroDenominator`] for an all-zero
+    /// one, [`Error::NonFinite`] for NaN or infinite coefficients.
+    pub fn new(num: &[f64], den: &[f64]) -> Result<TransferFunction> {
+        if den.is_empty() {
+            return Err(Error::Empty {
+                what: "denominator".into(),
+            });
+        }
+        let num = Poly::new(num).map_err(|e| rename(e, "numerator"))?;
+        let den = Poly::new(den).map_err(|e| rename(e, "denominator"))?;
+        TransferFunction::from_polys(num, den)
+    }
+
+    /// `num / den` from polynomials.
+    ///
+    /// # Errors
+    /// [`Error::ZeroDenominator`] if `den` is zero; [`Error::NonFinite`] if a coefficient is
+    /// not finite.
+    pub fn from_polys(num: Poly, den: Poly) -> Result<TransferFunction> {
+        crate::error::check_finite("numerator", num.coeffs())?;
+        crate::error::check_finite("denominator", den.coeffs())?;
+        if den.is_zero() {
+            return Err(Error::ZeroDenominator);
+        }
+        Ok(TransferFunction { num, den })
+    }
+
+    /// The static gain `k` (`k / 1`).
+    pub fn gain(k: f64) -> TransferFunction {
+        TransferFunction {
+            num: Poly::constant(k),
+            den: Poly::constant(1.0),
+        }
+    }
+
+    /// The differentiator `s`, for writing transfer functions as expressions.
+    pub fn s() -> TransferFunction {
+        TransferFunction {
+            num: Poly::s(),
+            den: Poly::constant(1.0),
+        }
+    }
+
+    /// The integrator `1 / s`.
+    pub fn integrator() -> TransferFunction {
+        TransferFunction {
+            num: Poly::constant(1.0),
+            den: Poly::s(),
+        }
+    }
+
+    /// Numerator polynomial.
+    pub fn num(&self) -> &Poly {
+        &self.num
+    }
+
+    /// Denominator polynomial.
+    pub fn den(&self) -> &Poly {
+        &self.den
+    }
+
+    /// True if every coefficient is finite and the denominator is not zero.
+    pub fn is_finite(&self) -> bool {
+        self.num.is_finite() && self.den.is_finite() && !self.den.is_zero()
+    }
+
+    fn check(&self) -> Result<()> {
+        crate::error::check_finite("numerator", self.num.coeffs())?;
+        crate::error::check_finite("denominator", self.den.coeffs())?;
+        if self.den.is_zero() {
+            return Err(Error::ZeroDenominator);
+        }
+        Ok(())
+    }
+
+    /// Relative degree `deg D − deg N` (negative for improper transfer functions; the zero
+    /// transfer function counts as degree 0 in the numerator).
+    pub fn relative_degree(&self) -> isize {
+        self.den.degree() as isize - self.num.degree() as isize
+    }
+
+    /// `deg N <= deg D`.
+    pub fn is_proper(&self) -> bool {
+        self.relative_degree() >= 0
+    }
+
+    /// `deg N < deg D` (the zero transfer function is strictly proper).
+    pub fn is_strictly_proper(&self) -> bool {
+        self.num.is_zero() || self.relative_degree() > 0
+    }
+
+    /// Roots of the denominator.
+    ///
+    /// # Errors
+    /// As [`Poly::roots`].
+    pub fn poles(&self) -> Result<Vec<Complex64>> {
+        self.check()?;
+        self.den.roots()
+    }
+
+    /// Roots of the numerator (empty for a constant numerator).
+    ///
+    /// # Errors
+    /// As [`Poly::roots`]; the zero transfer function is an [`Error::Invalid`].
+    pub fn zeros(&self) -> Result<Vec<Complex64>> {
+        self.check()?;
+        self.num.roots()
+    }
+
+    /// Steady-state gain `lim_{s→0} G(s)`.
+    ///
+    /// Common factors `s` of numerator and denominator are taken out first, so `s / s` has gain
+    /// 1. A pole at the origin gives ±∞, the sign of the limit from `s → 0+` (python-control
+    /// returns `inf` there too); NaN coefficients give NaN.
+    pub fn dc_gain(&self) -> f64 {
+        if self.num.is_zero() {
+            return 0.0;
+        }
+        let k = self.num.zeros_at_origin().min(self.den.zeros_at_origin());
+        let num = self.num.shift_down(k);
+        let den = self.den.shift_down(k);
+        let n0 = num.coeff(0);
+        let d0 = den.coeff(0);
+        if d0 != 0.0 {
+            return n0 / d0;
+        }
+        if n0 == 0.0 {
+            return f64::NAN;
+        }
+        // lowest non-zero coefficient of den decides the sign of G(0+)
+        let lowest = den
+            .coeffs()
+            .iter()
+            .rev()
+            .find(|&&c| c != 0.0)
+            .copied()
+            .unwrap_or(f64::NAN);
+        f64::INFINITY.copysign(n0 * lowest)
+    }
+
+    /// `G(s)` at a complex `s`.
+    pub fn eval(&self, s: Complex64) -> Complex64 {
+        self.num.eval_complex(s) / self.den.eval_complex(s)
+    }
+
+    /// `G(jω)` for every ω (rad/s).
+    pub fn freq_response(&self, w: &[f64]) -> Vec<Complex64> {
+        w.iter()
+            .map(|&w| self.eval(Complex64::new(0.0, w)))
+            .collect()
+    }
+
+    /// `other ∘ self`: the output of `self` drives `other`; `G = other · self`.
+    pub fn series(&self, other: &TransferFunction) -> TransferFunction {
+        TransferFunction {
+            num: &self.num * &other.num,
+            den: &self.den * &other.den,
+        }
+    }
+
+    /// `self + other` with the inputs shared and the outputs summed.
+    pub fn parallel(&self, other: &TransferFunction) -> TransferFunction {
+        TransferFunction {
+            num: &(&self.num * &other.den) + &(&other.num * &self.den),
+            den: &self.den * &other.den,
+        }
+    }
+
+    /// Negative feedback `G / (1 + G H)`: numerator `n1 d2`, denominator `d1 d2 + n1 n2`.
+    ///
+    /// # Errors
+    /// [`Error::AlgebraicLoop`] if the closed-loop denominator is the zero polynomial;
+    /// [`Error::NonFinite`] for non-finite coefficients.
+    pub fn feedback(&self, h: &TransferFunction) -> Result<TransferFunction> {
+        self.feedback_with_sign(h, FeedbackSign::Negative)
+    }
+
+    /// Feedback with a chosen sign: denominator `d1 d2 ∓ n1 n2` for `u = r ± H y`.
+    ///
+    /// # Errors
+    /// As [`feedback`](Self::feedback).
+    pub fn feedback_with_sign(
+        &self,
+        h: &TransferFunction,
+        sign: FeedbackSign,
+    ) -> Result<TransferFunction> {
+        self.check()?;
+        h.check()?;
+        let num = &self.num * &h.den;
+        let dd = &self.den * &h.den;
+        let nn = &self.num * &h.num;
+        let den = match sign {
+            FeedbackSign::Negative => &dd + &nn,
+            FeedbackSign::Positive => &dd - &nn,
+        };
+        if den.is_zero() {
+            return Err(Error::AlgebraicLoop {
+                what: "1 ∓ G H is identically zero in feedback".into(),
+            });
+        }
+        Ok(TransferFunction { num, den })
+    }
+
+    /// `self / other`, with an error for the zero divisor.
+    ///
+    /// # Errors
+    /// [`Error::ZeroDenominator`] if `other` is zero.
+    pub fn checked_div(&self, other: &TransferFunction) -> Result<TransferFunction> {
+        if other.num.is_zero() {
+            return Err(Error::ZeroDenominator);
+        }
+        Ok(self / other)
+    }
+
+    /// The same transfer function with a monic denominator (leading coefficient 1).
+    pub fn normalized(&self) -> TransferFunction {
+        if self.den.is_zero() || !self.den.leading().is_finite() {
+            return self.clone();
+        }
+        let k = 1.0 / self.den.leading();
+        TransferFunction {
+            num: self.num.scale(k),
+            den: self.den.scale(k),
+        }
+    }
+
+    /// Compares normalised coefficients: same degrees and every coefficient within
+    /// `rel_tol · max(1, largest coefficient)` of the other's.
+    pub fn approx_eq(&self, other: &TransferFunction, rel_tol: f64) -> bool {
+        let a = self.normalized();
+        let b = other.normalized();
+        fn close(p: &Poly, q: &Poly, tol: f64) -> bool {
+            if p.degree() != q.degree() {
+                return false;
+            }
+            let scale = p
+                .coeffs()
+                .iter()
+                .chain(q.coeffs())
+                .fold(1.0f64, |m, c| m.max(c.abs()));
+            p.coeffs()
+                .iter()
+                .zip(q.coeffs())
+                .all(|(x, y)| (x - y).abs() <= tol * scale)
+        }
+        close(&a.num, &b.num, rel_tol) && close(&a.den, &b.den, rel_tol)
+    }
+
+    /// A state-space realisation in controllable canonical form.
+    ///
+    /// With `D(s) = s^n + a1 s^{n−1} + … + an` (after dividing by the leading coefficient) and
+    /// `N(s) = b0 s^n + … + bn`: `A` has `−a1 … −an` in its first row and ones on the
+    /// subdiagonal, `B = e1`, `C = [b1 − a1 b0, …, bn − an b0]`, `D = b0` (non-zero only for
+    /// biproper transfer functions). A constant transfer function gives a model with no states.
+    ///
+    /// # Errors
+    /// [`Error::Improper`] if `deg N > deg D`; [`Error::NonFinite`] for non-finite
+    /// coefficients.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// let g = TransferFunction::new(&[1.0, 3.0], &[1.0, 3.0, 2.0])?;
+    /// let ss = g.to_state_space()?;
+    /// assert_eq!(ss.n_states(), 2);
+    /// assert!(ss.transfer_function(0, 0)?.approx_eq(&g, 1e-12));
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn to_state_space(&self) -> Result<StateSpace> {
+        self.check()?;
+        if !self.is_proper() {
+            return Err(Error::Improper {
+                num_degree: self.num.degree(),
+                den_degree: self.den.degree(),
+            });
+        }
+        let n = self.den.degree();
+        let lead = self.den.leading();
+        let a: Vec<f64> = self.den.coeffs().iter().map(|c| c / lead).collect();
+        // numerator padded to n + 1 coefficients
+        let mut b = vec![0.0; n + 1];
+        let nc = self.num.coeffs();
+        if !self.num.is_zero() {
+            for (i, &c) in nc.iter().enumerate() {
+                b[n + 1 - nc.len() + i] = c / lead;
+            }
+        }
+        let b0 = b[0];
+        let mut am = DMatrix::<f64>::zeros(n, n);
+        let mut bm = DMatrix::<f64>::zeros(n, 1);
+        let mut cm = DMatrix::<f64>::zeros(1, n);
+        for j in 0..n {
+            am[(0, j)] = -a[j + 1];
+            cm[(0, j)] = b[j + 1] - a[j + 1] * b0;
+        }
+        for i in 1..n {
+            am[(i, i - 1)] = 1.0;
+        }
+        if n > 0 {
+            bm[(0, 0)] = 1.0;
+        }
+        let dm = DMatrix::from_element(1, 1, b0);
+        StateSpace::new(am, bm, cm, dm)
+    }
+}
+
+fn rename(e: Error, what: &str) -> Error {
+    match e {
+        Error::NonFinite { index, value, .. } => Error::NonFinite {
+            what: what.to_string(),
+            index,
+            value,
+        },
+        other => other,
+    }
+}
+
+impl From<f64> for TransferFunction {
+    fn from(k: f64) -> TransferFunction {
+        TransferFunction::gain(k)
+    }
+}
+
+impl Add for &TransferFunction {
+    type Output = TransferFunction;
+    fn add(self, rhs: &TransferFunction) -> TransferFunction {
+        self.parallel(rhs)
+    }
+}
+
+impl Sub for &TransferFunction {
+    type Output = TransferFunction;
+    fn sub(self, rhs: &TransferFunction) -> TransferFunction {
+        self.parallel(&-rhs)
+    }
+}
+
+impl Mul for &TransferFunction {
+    type Output = TransferFunction;
+    fn mul(self, rhs: &TransferFunction) -> TransferFunction {
+        self.series(rhs)
+    }
+}
+
+impl Div for &TransferFunction {
+    type Output = TransferFunction;
+    fn div(self, rhs: &TransferFunction) -> TransferFunction {
+        let num = &self.num * &rhs.den;
+        let mut den = &self.den * &rhs.num;
+        if den.is_zero() {
+            den = Poly::from_vec_unchecked(vec![f64::NAN]);
+        }
+        TransferFunction { num, den }
+    }
+}
+
+impl Neg for &TransferFunction {
+    type Output = TransferFunction;
+    fn neg(self) -> TransferFunction {
+        TransferFunction {
+            num: -&self.num,
+            den: self.den.clone(),
+        }
+    }
+}
+
+impl Neg for TransferFunction {
+    type Output = TransferFunction;
+    fn neg(self) -> TransferFunction {
+        -&self
+    }
+}
+
+macro_rules! forward_tf_ops {
+    ($($tr:ident $m:ident),*) => {$(
+        impl $tr for TransferFunction {
+            type Output = TransferFunction;
+            fn $m(self, rhs: TransferFunction) -> TransferFunction { (&self).$m(&rhs) }
+        }
+        impl $tr<&TransferFunction> for TransferFunction {
+            type Output = TransferFunction;
+            fn $m(self, rhs: &TransferFunction) -> TransferFunction { (&self).$m(rhs) }
+        }
+        impl $tr<TransferFunction> for &TransferFunction {
+            type Output = TransferFunction;
+            fn $m(self, rhs: TransferFunction) -> TransferFunction { self.$m(&rhs) }
+        }
+        impl $tr<f64> for TransferFunction {
+            type Output = TransferFunction;
+            fn $m(self, rhs: f64) -> TransferFunction { (&self).$m(&TransferFunction::gain(rhs)) }
+        }
+        impl $tr<f64> for &TransferFunction {
+            type Output = TransferFunction;
+            fn $m(self, rhs: f64) -> TransferFunction { self.$m(&TransferFunction::gain(rhs)) }
+        }
+        impl $tr<TransferFunction> for f64 {
+            type Output = TransferFunction;
+            fn $m(self, rhs: TransferFunction) -> TransferFunction {
+                (&TransferFunction::gain(self)).$m(&rhs)
+            }
+        }
+        impl $tr<&TransferFunction> for f64 {
+            type Output = TransferFunction;
+            fn $m(self, rhs: &TransferFunction) -> TransferFunction {
+                (&TransferFunction::gain(self)).$m(rhs)
+            }
+        }
+    )*};
+}
+forward_tf_ops!(Add add, Sub sub, Mul mul, Div div);
+
+impl fmt::Display for TransferFunction {
+    /// A fraction on three lines, numerator and denominator centred over a bar.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.num.to_string();
+        let d = self.den.to_string();
+        if d == "1" {
+            return f.write_str(&n);
+        }
+        let w = n.chars().count().max(d.chars().count());
+        let pad = |s: &str| {
+            let l = s.chars().count();
+            format!("{}{}", " ".repeat((w - l) / 2), s)
+        };
+        write!(f, "{}\n{}\n{}", pad(&n), "-".repeat(w), pad(&d))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_fraction() {
+        let g = TransferFunction::new(&[9.0], &[0.002, 0.7224, 0.0]).unwrap();
+        let text = g.to_string();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 3);
+        assert_eq!(lines[1], "-".repeat("0.002 s^2 + 0.7224 s".len()));
+        assert_eq!(lines[2], "0.002 s^2 + 0.7224 s");
+        assert_eq!(lines[0].trim(), "9");
+    }
+
+    #[test]
+    fn dc_gain_cases() {
+        let g = TransferFunction::new(&[9.0], &[0.002, 0.7224, 0.0]).unwrap();
+        assert_eq!(g.dc_gain(), f64::INFINITY);
+        assert_eq!((-&g).dc_gain(), f64::NEG_INFINITY);
+        let s = TransferFunction::s();
+        assert_eq!((&s / &s).dc_gain(), 1.0);
+        let h = TransferFunction::new(&[2.0], &[1.0, 4.0]).unwrap();
+        assert_eq!(h.dc_gain(), 0.5);
+    }
+
+    #[test]
+    fn division_by_zero_does_not_panic() {
+        let g = TransferFunction::gain(1.0) / TransferFunction::gain(0.0);
+        assert!(!g.is_finite());
+        assert!(g.poles().is_err());
+        assert!(g.to_state_space().is_err());
+        assert!(
+            TransferFunction::gain(1.0)
+                .checked_div(&TransferFunction::gain(0.0))
+                .is_err()
+        );
+    }
+
+    #[test]
+    fn properness() {
+        let g = TransferFunction::new(&[1.0, 0.0, 0.0], &[1.0, 1.0]).unwrap();
+        assert!(!g.is_proper());
+        assert!(matches!(
+            g.to_state_space(),
+            Err(Error::Improper {
+                num_degree: 2,
+                den_degree: 1
+            })
+        ));
+        let b = TransferFunction::new(&[2.0, 1.0], &[1.0, 3.0]).unwrap();
+        assert!(b.is_proper() && !b.is_strictly_proper());
+        let ss = b.to_state_space().unwrap();
+        assert_eq!(ss.d()[(0, 0)], 2.0);
+    }
+}
