@@ -71,7 +71,10 @@ pub fn damp(poles: &[Complex64]) -> Vec<PoleInfo> {
 /// ```
 pub fn second_order(p: &Poly) -> Result<(f64, f64)> {
     let c = p.coeffs();
-    if p.degree() != 2 || !p.is_finite() || !(c[2] / c[0] > 0.0) {
+    if p.degree() != 2
+        || !p.is_finite()
+        || (c[2] / c[0]).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+    {
         return Err(Error::Invalid {
             what: format!("second_order needs a quadratic with c / a > 0, got {p}"),
         });

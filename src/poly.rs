@@ -349,15 +349,15 @@ fn symmetrize_conjugates(roots: &mut [Complex64]) {
                 }
             }
         }
-        if let Some(j) = best {
-            if best_d <= 1e-6 * roots[i].norm() {
-                let re = 0.5 * (roots[i].re + roots[j].re);
-                let im = 0.5 * (roots[i].im - roots[j].im);
-                roots[i] = Complex64::new(re, im);
-                roots[j] = Complex64::new(re, -im);
-                used[i] = true;
-                used[j] = true;
-            }
+        if let Some(j) = best
+            && best_d <= 1e-6 * roots[i].norm()
+        {
+            let re = 0.5 * (roots[i].re + roots[j].re);
+            let im = 0.5 * (roots[i].im - roots[j].im);
+            roots[i] = Complex64::new(re, im);
+            roots[j] = Complex64::new(re, -im);
+            used[i] = true;
+            used[j] = true;
         }
     }
 }

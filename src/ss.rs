@@ -181,10 +181,10 @@ impl StateSpace {
             return Ok(self.d.clone());
         }
         let lu = FullPivLU::new(self.a.clone());
-        if well_conditioned(&lu) {
-            if let Some(x) = lu.solve(&self.b) {
-                return Ok(&self.d - &self.c * x);
-            }
+        if well_conditioned(&lu)
+            && let Some(x) = lu.solve(&self.b)
+        {
+            return Ok(&self.d - &self.c * x);
         }
         let mut g = DMatrix::zeros(self.n_outputs(), self.n_inputs());
         for i in 0..self.n_outputs() {

@@ -177,7 +177,7 @@ impl TransferFunction {
     /// Steady-state gain `lim_{s→0} G(s)`.
     ///
     /// Common factors `s` of numerator and denominator are taken out first, so `s / s` has gain
-    /// 1. A pole at the origin gives ±∞, the sign of the limit from `s → 0+` (python-control
+    /// one. A pole at the origin gives ±∞, the sign of the limit from `s → 0+` (python-control
     /// returns `inf` there too); NaN coefficients give NaN.
     pub fn dc_gain(&self) -> f64 {
         if self.num.is_zero() {
