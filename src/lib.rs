@@ -16,6 +16,11 @@
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | nonlinear state equations `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | example nonlinear systems (4-230), Example 4-9-3 (4-266 … 4-275) | [`models::nonlinear_examples`] |
+//! | saturation nonlinearity (4-S1 … 4-S9) | [`models::saturation`] |
+//! | pendulum, Examples 4-9-1, 4-9-2 (4-241 … 4-265) | [`models::pendulum`] |
+//! | magnetic-levitation ball, Example 4-9-4 (4-276 … 4-286) | [`models::maglev`] |
+//! | sun tracker (4-309 … 4-321) | [`models::sun_tracker`] |
 //!
 //! ## A taste
 //! ```
@@ -35,6 +40,7 @@
 
 pub mod analysis;
 pub mod error;
+pub mod models;
 pub mod poly;
 pub mod sim;
 pub mod ss;
