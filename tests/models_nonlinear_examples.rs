@@ -1,0 +1,121 @@
+//! The example system (4-230), (4-231) and Example 4-9-3 (4-266 … 4-275).
+
+mod support_nl;
+
+use dynsys::models::nonlinear_examples::{Example4_9_3, System4_230};
+use dynsys::prelude::*;
+use nalgebra::dmatrix;
+use proptest::prelude::*;
+use support_nl::{assert_rel_eq, central_difference_a, dual_jacobians, f};
+
+#[test]
+fn system_4_230_is_the_printed_equations() {
+    for (x1, x2, r) in [(1.0, 2.0, 3.0), (-0.5, 0.25, -1.0)] {
+        let dx = f(&System4_230, 0.0, &[x1, x2], &[r]);
+        assert_eq!(dx, vec![x1 + x2 * x2, x1 + r]);
+    }
+}
+
+#[test]
+fn system_4_230_equilibria() {
+    for r0 in [0.0, 0.5, 4.0] {
+        let eqs = System4_230.equilibria(r0).unwrap();
+        assert_eq!(eqs.len(), if r0 == 0.0 { 1 } else { 2 });
+        for x0 in eqs {
+            let dx = f(&System4_230, 0.0, &x0, &[r0]);
+            assert!(dx.iter().all(|v| v.abs() < 1e-15), "{dx:?}");
+        }
+    }
+    assert!(System4_230.equilibria(-1.0).unwrap().is_empty());
+    assert!(System4_230.equilibria(f64::NAN).is_err());
+    // at (-4, 2), r0 = 4: A* = [[1, 4], [1, 0]], eigenvalues (1 ± sqrt(17)) / 2
+    let lin = System4_230.linearized_at(&[-4.0, 2.0]).unwrap();
+    assert_eq!(lin.a(), &dmatrix![1.0, 4.0; 1.0, 0.0]);
+    assert_eq!(lin.b(), &dmatrix![0.0; 1.0]);
+    let mut re: Vec<f64> = lin.poles().unwrap().iter().map(|p| p.re).collect();
+    re.sort_by(f64::total_cmp);
+    let s17 = 17f64.sqrt();
+    assert!((re[0] - (1.0 - s17) / 2.0).abs() < 1e-12);
+    assert!((re[1] - (1.0 + s17) / 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn nominal_trajectory_solves_example_4_9_3() {
+    // (4-268) … (4-271): x(0) = (1, 1), u = 0 gives x01 = 1 - t, x02 = 1
+    assert_eq!(
+        Example4_9_3::nominal_trajectory(0.0),
+        Example4_9_3::INITIAL_STATE
+    );
+    for t in [0.0, 0.3, 0.9, 2.0] {
+        let x0 = Example4_9_3::nominal_trajectory(t);
+        assert_eq!(x0, [1.0 - t, 1.0]);
+        // d/dt (1 - t, 1) = (-1, 0) = f(x0(t), 0)
+        let dx = f(&Example4_9_3, t, &x0, &[Example4_9_3::NOMINAL_INPUT]);
+        assert_eq!(dx, vec![-1.0, 0.0]);
+    }
+}
+
+#[test]
+fn example_4_9_3_jacobians_on_the_trajectory_are_4_275() {
+    for t in [0.0, 0.25, 0.5, 1.0, 1.5] {
+        let (a, b) = Example4_9_3::nominal_jacobians(t);
+        assert_eq!(a, dmatrix![0.0, 2.0; 0.0, 0.0]); // (4-275)
+        assert_eq!(b, dmatrix![0.0; 1.0 - t]);
+        let x0 = Example4_9_3::nominal_trajectory(t);
+        let (ad, bd, _, _) = dual_jacobians(&Example4_9_3, t, &x0, &[0.0]);
+        assert_rel_eq("A*(t)", &ad, &a, 1e-14);
+        assert_rel_eq("B*(t)", &bd, &b, 1e-14);
+        let ss = Example4_9_3::linearized_on_nominal(t).unwrap();
+        assert_eq!((ss.a(), ss.b()), (&a, &b));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn system_4_230_dual_jacobian_matches_closed_form(
+        x1 in -5.0f64..5.0, x2 in -5.0f64..5.0, r in -5.0f64..5.0,
+    ) {
+        let (a, b, c, d) = dual_jacobians(&System4_230, 0.0, &[x1, x2], &[r]);
+        let lin = System4_230.linearized_at(&[x1, x2]).unwrap();
+        assert_rel_eq("A*", &a, lin.a(), 1e-14);
+        assert_rel_eq("B*", &b, lin.b(), 1e-14);
+        assert_rel_eq("C", &c, lin.c(), 0.0);
+        assert_rel_eq("D", &d, lin.d(), 0.0);
+    }
+
+    #[test]
+    fn example_4_9_3_general_jacobians_are_4_272(
+        x1 in -3.0f64..3.0, x2 in 0.2f64..3.0, u in -2.0f64..2.0, neg in proptest::bool::ANY,
+    ) {
+        let x2 = if neg { -x2 } else { x2 };
+        let (a, b) = Example4_9_3::jacobians_at(&[x1, x2], u).unwrap();
+        // (4-272): df1/dx2 = 2 / x2^3, df2/dx1 = u, df2/du = x1
+        prop_assert_eq!(a[(0, 0)], 0.0);
+        prop_assert!((a[(0, 1)] - 2.0 / x2.powi(3)).abs() <= 1e-14 * a[(0, 1)].abs());
+        prop_assert_eq!((a[(1, 0)], a[(1, 1)], b[(0, 0)], b[(1, 0)]), (u, 0.0, 0.0, x1));
+        let (ad, bd, _, _) = dual_jacobians(&Example4_9_3, 0.0, &[x1, x2], &[u]);
+        assert_rel_eq("A*", &ad, &a, 1e-14);
+        assert_rel_eq("B*", &bd, &b, 1e-14);
+        let fd = central_difference_a(&Example4_9_3, 0.0, &[x1, x2], &[u], 1e-6);
+        assert_rel_eq("A* (central differences)", &fd, &a, 1e-6);
+    }
+}
+
+#[test]
+fn bad_inputs_are_errors_not_panics() {
+    assert!(matches!(
+        System4_230.linearized_at(&[1.0]).unwrap_err(),
+        Error::DimensionMismatch { .. }
+    ));
+    assert!(System4_230.linearized_at(&[1.0, f64::NAN]).is_err());
+    let err = Example4_9_3::jacobians_at(&[1.0, 0.0], 0.0).unwrap_err();
+    assert!(err.to_string().contains("x2 = 0"), "{err}");
+    assert!(Example4_9_3::jacobians_at(&[1.0, 1.0, 1.0], 0.0).is_err());
+    assert!(Example4_9_3::jacobians_at(&[1.0, 1.0], f64::NAN).is_err());
+    assert!(Example4_9_3::linearized_on_nominal(f64::INFINITY).is_err());
+    // the model itself returns a non-finite value at x2 = 0 instead of panicking
+    let dx = f(&Example4_9_3, 0.0, &[1.0, 0.0], &[0.0]);
+    assert!(!dx[0].is_finite());
+}

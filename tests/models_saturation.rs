@@ -1,0 +1,119 @@
+//! Saturation system of the supplementary example (4-S1 … 4-S9).
+
+mod support_nl;
+
+use dynsys::models::saturation::SaturationSystem;
+use dynsys::prelude::*;
+use nalgebra::dmatrix;
+use num_dual::Dual64;
+use proptest::prelude::*;
+use support_nl::{assert_rel_eq, central_difference_a, dual_jacobians, f};
+
+#[test]
+fn a_equals_k_at_the_origin_4_s9() {
+    for k in [0.5, 1.0, 3.0, 40.0] {
+        let s = SaturationSystem::new(k).unwrap();
+        assert_eq!(s.linear_gain(0.0), k);
+        let lin = s.linearized_at(0.0).unwrap();
+        assert_eq!(lin.a(), &dmatrix![0.0, 1.0; k, 0.0]); // (4-S7) with a = K
+        assert_eq!(lin.n_inputs(), 0);
+    }
+}
+
+#[test]
+fn exact_jacobian_at_the_kink_is_k_from_both_zeros() {
+    // |x1| has a kink at 0 but u does not: one-sided derivatives are both K
+    let s = SaturationSystem::new(2.5).unwrap();
+    for zero in [0.0f64, -0.0] {
+        let (a, b, _, _) = dual_jacobians(&s, 0.0, &[zero, 0.0], &[]);
+        assert_eq!(a, dmatrix![0.0, 1.0; 2.5, 0.0], "x1 = {zero:?}");
+        assert_eq!(b.ncols(), 0);
+        assert_eq!(s.nonlinearity(zero), 0.0);
+    }
+    // one-sided difference quotients from the right and the left tend to K
+    for h in [1e-4f64, 1e-6, 1e-8] {
+        let right = s.nonlinearity(h) / h;
+        let left = s.nonlinearity(-h) / -h;
+        assert!(
+            (right - 2.5).abs() < 2.5 * 2.5 * h,
+            "right quotient {right}"
+        );
+        assert!((left - 2.5).abs() < 2.5 * 2.5 * h, "left quotient {left}");
+    }
+}
+
+#[test]
+fn deep_in_saturation_a_vanishes() {
+    let s = SaturationSystem::new(1.0).unwrap();
+    // a = K e^{-K |x01|} (4-S8): the chapter's "a = 0" for large x01
+    assert!(s.linear_gain(40.0) < 1e-17);
+    assert!(s.linear_gain(-40.0) < 1e-17);
+    let (a, _, _, _) = dual_jacobians(&s, 0.0, &[40.0, 0.0], &[]);
+    assert!(a[(1, 0)].abs() < 1e-17);
+    // and the nonlinearity is saturated at ±1
+    assert!((s.nonlinearity(40.0f64) - 1.0).abs() < 1e-15);
+    assert!((s.nonlinearity(-40.0f64) + 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn nonlinearity_is_the_printed_formula_4_s3() {
+    let s = SaturationSystem::new(1.7).unwrap();
+    for x in [-3.0f64, -0.4, -1e-3, 1e-3, 0.2, 5.0] {
+        let printed = (1.0 - (-1.7 * x.abs()).exp()) * x.signum();
+        assert!((s.nonlinearity(x) - printed).abs() < 1e-15);
+        let dx = f(&s, 0.0, &[x, 0.7], &[]);
+        assert_eq!(dx[0], 0.7); // (4-S1)
+        assert_eq!(dx[1], s.nonlinearity(x)); // (4-S2)
+    }
+}
+
+#[test]
+fn linearised_poles_are_plus_minus_sqrt_a() {
+    let s = SaturationSystem::new(4.0).unwrap();
+    let x01 = 0.3;
+    let a = 4.0 * (-4.0f64 * 0.3).exp();
+    let poles = s.linearized_at(x01).unwrap().poles().unwrap();
+    let mut re: Vec<f64> = poles.iter().map(|p| p.re).collect();
+    re.sort_by(f64::total_cmp);
+    assert!((re[0] + a.sqrt()).abs() < 1e-12 && (re[1] - a.sqrt()).abs() < 1e-12);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn dual_jacobian_matches_closed_form(x1 in -20.0f64..20.0, x2 in -5.0f64..5.0, k in 0.1f64..10.0) {
+        let s = SaturationSystem::new(k).unwrap();
+        let (a, _, c, _) = dual_jacobians(&s, 0.0, &[x1, x2], &[]);
+        let lin = s.linearized_at(x1).unwrap();
+        assert_rel_eq("A*", &a, lin.a(), 1e-14);
+        assert_rel_eq("C", &c, lin.c(), 0.0);
+        if x1.abs() > 1e-3 && k * x1.abs() < 10.0 {
+            let fd = central_difference_a(&s, 0.0, &[x1, x2], &[], 1e-6);
+            assert_rel_eq("A* (central differences)", &fd, lin.a(), 1e-6);
+        }
+    }
+
+    #[test]
+    fn nonlinearity_is_odd_bounded_and_increasing(x in 0.0f64..30.0, dx in 1e-6f64..1.0, k in 0.1f64..10.0) {
+        let s = SaturationSystem::new(k).unwrap();
+        prop_assert_eq!(s.nonlinearity(-x), -s.nonlinearity(x));
+        prop_assert!(s.nonlinearity(x).abs() <= 1.0);
+        prop_assert!(s.nonlinearity(x + dx) >= s.nonlinearity(x));
+        // its slope is the linear gain a(x)
+        let slope = s.nonlinearity(Dual64::new(x, 1.0)).eps;
+        prop_assert!((slope - s.linear_gain(x)).abs() <= 1e-14 * k);
+    }
+}
+
+#[test]
+fn bad_k_is_rejected() {
+    for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let err = SaturationSystem::new(k).unwrap_err();
+        assert!(matches!(err, Error::InvalidParameter { .. }));
+        assert!(err.to_string().contains("saturation constant K"), "{err}");
+    }
+    assert!(SaturationSystem::default().linearized_at(f64::NAN).is_err());
+    let dx = f(&SaturationSystem::default(), 0.0, &[f64::NAN, 0.0], &[]);
+    assert!(dx[1].is_nan());
+}
