@@ -3,6 +3,7 @@
 //! Run with `cargo run --release --example textbook`. Exits non-zero if any computed value
 //! misses the chapter's beyond the precision the chapter prints.
 
+use dynsys::Result;
 use dynsys::analysis::second_order;
 use dynsys::prelude::*;
 

@@ -15,7 +15,7 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
-//! | nonlinear state equations `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //!
 //! ## A taste
 //! ```
@@ -48,9 +48,9 @@ pub use tf::{FeedbackSign, TransferFunction};
 /// Re-exports of everything a typical user needs.
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
-    pub use crate::error::{Error, Result};
+    pub use crate::error::Error;
     pub use crate::poly::Poly;
-    pub use crate::sim::{Dynamics, Scalar};
+    pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
     pub use crate::tf::{FeedbackSign, TransferFunction};
     pub use nalgebra::{DMatrix, DVector};
