@@ -21,6 +21,18 @@ pub fn out_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// Distinct, readable line colours (blue, vermilion, green, black, purple, orange, sky, grey).
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 90, 181),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 140, 70),
+    RGBColor(0, 0, 0),
+    RGBColor(150, 60, 170),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(120, 120, 120),
+];
+
 /// One curve of a plot.
 pub struct Series<'a> {
     /// Legend text.
@@ -105,7 +117,7 @@ fn draw(
         .label_style(("sans-serif", 14))
         .draw()?;
     for (k, s) in series.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
+        let color = PALETTE[k % PALETTE.len()].to_rgba();
         let pts: Vec<(f64, f64)> =
             s.x.iter()
                 .zip(s.y)
