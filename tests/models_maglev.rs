@@ -149,3 +149,46 @@ fn bad_parameters_and_positions_are_rejected() {
     let dx = f(&b, 0.0, &[0.0, 0.0, 1.0], &[0.0]);
     assert!(!dx[1].is_finite());
 }
+
+#[test]
+fn from_near_equilibrium_the_ball_diverges_like_cosh_of_the_unstable_pole() {
+    let b = Maglev::default();
+    let x01 = 0.01;
+    let eq = b.equilibrium(x01).unwrap();
+    let lam = b.unstable_pole(x01).unwrap();
+    let sim = Rk4::new(1e-4).unwrap();
+    let e0 = eq.voltage;
+    // exactly at equilibrium it stays there
+    let r = sim
+        .simulate_nonlinear(&b, &|_t: f64| e0, &eq.state, 0.2)
+        .unwrap();
+    assert!(r.state(0).iter().all(|y| (y - x01).abs() < 1e-15));
+    // a small downward offset: the current stays i0, and the linearised position deviation is
+    // dy(t) = dy0 cosh(sqrt(g/x01) t)
+    let dy0 = 1e-7;
+    let lin = b.linearized_at(x01).unwrap();
+    let t_end = 0.3;
+    let rl = sim
+        .simulate(&lin, &|_t: f64| 0.0, &[dy0, 0.0, 0.0], t_end)
+        .unwrap();
+    let rn = sim
+        .simulate_nonlinear(&b, &|_t: f64| e0, &[x01 + dy0, 0.0, eq.current], t_end)
+        .unwrap();
+    for (k, &t) in rl.times().iter().enumerate() {
+        let want = dy0 * (lam * t).cosh();
+        assert!(
+            (rl.state(0)[k] - want).abs() < 1e-9 * want,
+            "linear, t = {t}"
+        );
+        let dn = rn.state(0)[k] - x01;
+        // nonlinear and linear agree while the deviation is small against x01
+        assert!(
+            (dn - want).abs() < 2.0 * want * want / x01 + 1e-12 * want,
+            "t = {t}: {dn} vs {want}"
+        );
+    }
+    assert!(
+        rn.state(0).last().unwrap() - x01 > 100.0 * dy0,
+        "it diverges"
+    );
+}

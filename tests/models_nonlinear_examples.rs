@@ -119,3 +119,44 @@ fn bad_inputs_are_errors_not_panics() {
     let dx = f(&Example4_9_3, 0.0, &[1.0, 0.0], &[0.0]);
     assert!(!dx[0].is_finite());
 }
+
+#[test]
+fn rk4_from_the_initial_state_follows_the_nominal_trajectory() {
+    let r = Rk4::new(1e-3)
+        .unwrap()
+        .simulate_nonlinear(
+            &Example4_9_3,
+            &|_t: f64| 0.0,
+            &Example4_9_3::INITIAL_STATE,
+            0.9,
+        )
+        .unwrap();
+    for (k, &t) in r.times().iter().enumerate() {
+        let want = Example4_9_3::nominal_trajectory(t);
+        assert!((r.state(0)[k] - want[0]).abs() < 1e-12, "t = {t}");
+        assert_eq!(r.state(1)[k], want[1]);
+    }
+}
+
+#[test]
+fn small_input_perturbation_follows_the_time_varying_linearisation() {
+    // u = eps: x2' = eps x1 ~ eps (1 - t) to first order, so dx2(t) = eps (t - t^2 / 2), and
+    // dx1' = 2 dx2 gives dx1(t) = eps (t^2 - t^3 / 3): the solution of (4-275)
+    let eps = 1e-6;
+    let r = Rk4::new(1e-3)
+        .unwrap()
+        .simulate_nonlinear(
+            &Example4_9_3,
+            &|_t: f64| eps,
+            &Example4_9_3::INITIAL_STATE,
+            0.8,
+        )
+        .unwrap();
+    for (k, &t) in r.times().iter().enumerate() {
+        let x0 = Example4_9_3::nominal_trajectory(t);
+        let (d1, d2) = (r.state(0)[k] - x0[0], r.state(1)[k] - x0[1]);
+        let (w1, w2) = (eps * (t * t - t.powi(3) / 3.0), eps * (t - t * t / 2.0));
+        assert!((d1 - w1).abs() < 1e-10, "t = {t}: {d1} vs {w1}");
+        assert!((d2 - w2).abs() < 1e-10, "t = {t}: {d2} vs {w2}");
+    }
+}

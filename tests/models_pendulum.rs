@@ -266,3 +266,69 @@ fn derivatives_do_not_panic_on_odd_states() {
     let dx = f(&p, 0.0, &[f64::NAN, f64::INFINITY], &[f64::NAN]);
     assert!(dx[1].is_nan());
 }
+
+/// Time of the first downward zero crossing of `theta` after release from rest at
+/// `theta_max > 0` (a quarter period), by linear interpolation (theta'' = 0 at a crossing, so
+/// the interpolation error is of higher order).
+fn quarter_period(p: &Pendulum, theta_max: f64, h: f64) -> f64 {
+    let t_end = 0.5 * p.period(theta_max).unwrap();
+    let r = Rk4::new(h)
+        .unwrap()
+        .simulate_nonlinear(p, &|_t: f64| 0.0, &[theta_max, 0.0], t_end)
+        .unwrap();
+    let (t, th) = (r.times(), r.state(0));
+    let k = th.iter().position(|&v| v <= 0.0).expect("crosses zero");
+    t[k - 1] + (t[k] - t[k - 1]) * th[k - 1] / (th[k - 1] - th[k])
+}
+
+#[test]
+fn rk4_swing_period_matches_the_elliptic_integral_at_large_amplitude() {
+    // an independent check of both the model and `period`: simulated period vs
+    // T = 2 pi sqrt(l/g) / AGM(1, cos(theta_max / 2))
+    let p = pendulum(1.0, 0.8, 0.0);
+    for theta_max in [0.05, 1.0, 2.5, 3.0] {
+        let sim = 4.0 * quarter_period(&p, theta_max, 1e-4);
+        let want = p.period(theta_max).unwrap();
+        assert!(
+            (sim / want - 1.0).abs() < 1e-7,
+            "amplitude {theta_max}: {sim} vs {want}"
+        );
+    }
+    // the linear model's period 2 pi sqrt(l/g) is right only for small swings
+    let t0 = p.small_angle_period();
+    assert!((4.0 * quarter_period(&p, 0.05, 1e-4) / t0 - 1.0).abs() < 2e-4);
+    assert!(4.0 * quarter_period(&p, 2.5, 1e-4) / t0 > 1.5);
+}
+
+#[test]
+fn linear_and_nonlinear_agree_for_small_swings_only() {
+    let p = Pendulum::default();
+    let lin = p.linearized_at(0.0).unwrap();
+    let sim = Rk4::new(1e-3).unwrap();
+    let t_end = 2.0 * p.small_angle_period();
+    let mut gaps = Vec::new();
+    for theta0 in [0.01, 0.3, 1.5] {
+        let nl = sim
+            .simulate_nonlinear(&p, &|_t: f64| 0.0, &[theta0, 0.0], t_end)
+            .unwrap();
+        let li = sim
+            .simulate(&lin, &|_t: f64| 0.0, &[theta0, 0.0], t_end)
+            .unwrap();
+        // the linear solution is theta0 cos(w_n t)
+        let wn = p.natural_frequency();
+        for (t, th) in li.times().iter().zip(li.state(0)) {
+            assert!((th - theta0 * (wn * t).cos()).abs() < 1e-9 * theta0);
+        }
+        let gap = nl
+            .state(0)
+            .iter()
+            .zip(li.state(0))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / theta0;
+        gaps.push(gap);
+    }
+    // relative gap grows like theta0^2 (the period error is theta0^2 / 16)
+    assert!(gaps[0] < 1e-4, "{gaps:?}");
+    assert!(gaps[1] > 10.0 * gaps[0] && gaps[2] > 0.5, "{gaps:?}");
+}

@@ -245,3 +245,56 @@ fn bad_parameters_are_rejected() {
     assert!(dx[0].is_nan() && dx[1].is_nan());
     let _ = f(&st, 0.0, &[f64::NAN, 0.0], &[f64::INFINITY]);
 }
+
+#[test]
+fn acquires_the_sun_from_the_saturated_region_at_the_slew_speed() {
+    let p = SunTrackerParams::default();
+    let st = SunTracker::new(p).unwrap();
+    let alpha0 = 30f64.to_radians(); // tan 30° = 0.577: inside the saturated region
+    let [b1, b2, _] = st.region_boundaries();
+    assert!(alpha0.tan() > b1 && alpha0.tan() < b2);
+    let r = Rk4::new(1e-4)
+        .unwrap()
+        .simulate_nonlinear(&st, &|_t: f64| alpha0, &[0.0, 0.0], 1.0)
+        .unwrap();
+    // in saturation e_a = K (R_F 2I - K_t w), so the speed settles at
+    // w = K_i K R_F 2I / (R_a B + K_i (K_b + K K_t))
+    let slew = p.k_i * p.k * p.r_f * 2.0 * p.i / (p.r_a * p.b + p.k_i * (p.k_b + p.k * p.k_t));
+    let tau = p.j * p.r_a / (p.r_a * p.b + p.k_i * (p.k_b + p.k * p.k_t));
+    let (t, alpha, w) = (r.times(), r.output(1), r.state(1));
+    let mut checked = 0;
+    for k in 0..t.len() {
+        if t[k] > 12.0 * tau && alpha[k].tan() > b1 * 1.5 {
+            assert!(
+                (w[k] / slew - 1.0).abs() < 1e-4,
+                "t = {}: w = {} vs {slew}",
+                t[k],
+                w[k]
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100);
+    // it gets there: the error ends near zero, and never reverses far past the sun
+    let last = *alpha.last().unwrap();
+    assert!(last.abs() < 1e-6, "final error {last}");
+    let min = alpha.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(min > -b1, "overshoot {min} stays in the linear region");
+}
+
+#[test]
+fn small_errors_follow_the_linearisation() {
+    let st = SunTracker::default();
+    let lin = st.linearized().unwrap();
+    let sim = Rk4::new(1e-4).unwrap();
+    let a0 = 1e-3; // well inside the linear region (tan alpha <= 0.05)
+    let rn = sim
+        .simulate_nonlinear(&st, &|_t: f64| a0, &[0.0, 0.0], 0.2)
+        .unwrap();
+    let rl = sim.simulate(&lin, &|_t: f64| a0, &[0.0, 0.0], 0.2).unwrap();
+    for k in 0..rn.n_samples() {
+        // tan alpha = alpha (1 + alpha^2 / 3 + ...): relative gap of order a0^2
+        assert!((rn.output(1)[k] - rl.output(1)[k]).abs() < 1e-6 * a0);
+        assert!((rn.output(0)[k] - rl.output(0)[k]).abs() < 1e-6 * a0);
+    }
+}
