@@ -231,7 +231,8 @@ impl Pendulum {
     pub fn linearized_at(&self, theta0: f64) -> Result<StateSpace> {
         check_finite("pendulum operating angle theta0", &[theta0])?;
         let p = &self.params;
-        let a = dmatrix![0.0, 1.0; -(p.g / p.l) * theta0.cos(), -p.b / self.inertia()];
+        // `0.0 - b/J` (not `-b/J`) so the undamped entry prints as 0, not -0
+        let a = dmatrix![0.0, 1.0; -(p.g / p.l) * theta0.cos(), 0.0 - p.b / self.inertia()];
         let b = dmatrix![0.0; 1.0 / self.inertia()];
         StateSpace::new(a, b, DMatrix::identity(2, 2), DMatrix::zeros(2, 1))
     }

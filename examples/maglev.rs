@@ -1,0 +1,94 @@
+//! Magnetic-levitation ball (Example 4-9-4): open-loop divergence from near the equilibrium,
+//! nonlinear model (4-278 … 4-280) against its linearisation (4-285), (4-286).
+//!
+//! Run with `cargo run --release --example maglev`; `DYNSYS_FAST=1` for a short run.
+mod common;
+
+use dynsys::models::maglev::Maglev;
+use dynsys::prelude::*;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let dir = common::out_dir("maglev");
+    let fast = common::fast();
+    let ball = Maglev::default();
+    let p = *ball.params();
+    let x01 = 0.01; // 10 mm below the magnet
+    let eq = ball.equilibrium(x01)?;
+    let lin = ball.linearized_at(x01)?;
+    let lam = ball.unstable_pole(x01)?;
+    println!(
+        "ball M = {} kg, coil R = {} ohm, L = {} H, g = {} m/s^2",
+        p.m, p.r, p.l, p.g
+    );
+    println!(
+        "equilibrium y0 = {x01} m: i0 = sqrt(M g y0) = {:.5} A (4-284), e0 = R i0 = {:.4} V",
+        eq.current, eq.voltage
+    );
+    println!("A* (4-285) = {}B* (4-286) = {}", lin.a(), lin.b());
+    println!("open-loop poles: {:?}", lin.poles()?);
+    println!(
+        "unstable pole +sqrt(g/y0) = {lam:.4} 1/s: deviations grow e-fold every {:.2} ms",
+        1e3 / lam
+    );
+
+    let sim = Rk4::new(if fast { 1e-4 } else { 1e-5 })?;
+    let t_end = 0.2;
+    let e0 = eq.voltage;
+    let mut curves = Vec::new();
+    for (label, dy0) in [("0.1 mm below", 1e-4), ("0.1 mm above", -1e-4)] {
+        let x0 = [x01 + dy0, 0.0, eq.current];
+        let nl = sim.simulate_nonlinear(&ball, &|_t: f64| e0, &x0, t_end)?;
+        let li = sim.simulate(&lin, &|_t: f64| 0.0, &[dy0, 0.0, 0.0], t_end)?;
+        // stop the curves where the ball reaches the magnet (y = 0) or falls 10 mm further
+        let keep = nl
+            .state(0)
+            .iter()
+            .position(|&y| !(0.0..=2.0 * x01).contains(&y))
+            .unwrap_or(nl.n_samples());
+        let t: Vec<f64> = nl.times()[..keep].to_vec();
+        let y_nl: Vec<f64> = nl.state(0)[..keep].iter().map(|y| 1e3 * y).collect();
+        let y_li: Vec<f64> = li.state(0)[..keep]
+            .iter()
+            .map(|d| 1e3 * (x01 + d))
+            .collect();
+        // where the two differ by 10 % of the deviation
+        let split = (0..keep).find(|&k| {
+            let (a, b) = (y_nl[k] - 1e3 * x01, y_li[k] - 1e3 * x01);
+            (a - b).abs() > 0.1 * b.abs()
+        });
+        match split {
+            Some(k) => println!(
+                "start {label}: linear and nonlinear deviations differ by 10 % at t = {:.1} ms, \
+                 deviation then {:.2} mm",
+                1e3 * t[k],
+                y_nl[k] - 1e3 * x01
+            ),
+            None => println!("start {label}: linear and nonlinear agree to 10 % over the run"),
+        }
+        if keep < nl.n_samples() {
+            println!(
+                "start {label}: the ball leaves 0 <= y <= {} mm at t = {:.1} ms",
+                2e3 * x01,
+                1e3 * nl.times()[keep]
+            );
+        }
+        let t_ms: Vec<f64> = t.iter().map(|t| 1e3 * t).collect();
+        curves.push((format!("nonlinear, {label}"), t_ms.clone(), y_nl));
+        curves.push((format!("linearised, {label}"), t_ms, y_li));
+    }
+    let series: Vec<common::Series> = curves
+        .iter()
+        .map(|(l, t, y)| common::Series::new(l.clone(), t, y))
+        .collect();
+    let path = common::plot(
+        &dir,
+        "maglev_open_loop.svg",
+        "Maglev ball, open loop at e = e0: divergence from y0 = 10 mm",
+        "time t (ms)",
+        "ball position y below the magnet (mm)",
+        &series,
+    )?;
+    println!("wrote {}", path.display());
+    println!("output folder: {}", dir.display());
+    Ok(())
+}
