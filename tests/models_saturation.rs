@@ -117,3 +117,41 @@ fn bad_k_is_rejected() {
     let dx = f(&SaturationSystem::default(), 0.0, &[f64::NAN, 0.0], &[]);
     assert!(dx[1].is_nan());
 }
+
+/// `H = x2^2 / 2 - U(x1)`, `U(x1) = |x1| - (1 - e^{-K |x1|}) / K` (the integral of u from 0):
+/// conserved, since `d/dt x2^2/2 = x2 u(x1) = d/dt U(x1)`.
+fn invariant(k: f64, x1: f64, x2: f64) -> f64 {
+    0.5 * x2 * x2 - (x1.abs() - (1.0 - (-k * x1.abs()).exp()) / k)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn the_flow_is_tangent_to_the_level_sets_of_h(
+        x1 in -10.0f64..10.0, x2 in -5.0f64..5.0, k in 0.1f64..10.0,
+    ) {
+        let s = SaturationSystem::new(k).unwrap();
+        let dx = f(&s, 0.0, &[x1, x2], &[]);
+        // dH/dx1 = -u(x1) (written from the formula of U, independently of the model), dH/dx2 = x2
+        let dh1 = -(1.0 - (-k * x1.abs()).exp()) * x1.signum();
+        let rate = dh1 * dx[0] + x2 * dx[1];
+        prop_assert!(rate.abs() <= 1e-14 * (dh1 * dx[0]).abs().max(1e-300));
+    }
+}
+
+#[test]
+fn rk4_run_conserves_h() {
+    let k = 2.0;
+    let s = SaturationSystem::new(k).unwrap();
+    let x0 = [0.0, 0.5]; // leaves the origin, which is a saddle of the printed equations
+    let r = Rk4::new(1e-3)
+        .unwrap()
+        .simulate_nonlinear(&s, &dynsys::sim::Zero(0), &x0, 3.0)
+        .unwrap();
+    let h0 = invariant(k, x0[0], x0[1]);
+    for (a, b) in r.state(0).iter().zip(r.state(1)) {
+        assert!((invariant(k, *a, *b) - h0).abs() < 1e-9, "H drifted");
+    }
+    assert!(*r.state(0).last().unwrap() > 1.0, "the saddle repels");
+}

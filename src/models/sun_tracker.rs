@@ -50,7 +50,8 @@
 //! let (ia, ib) = st.cell_currents(0.0);
 //! assert_eq!((ia, ib), (2e-3, 2e-3));                  // i_a = i_b = I at alpha = 0
 //! let lin = st.linearized()?;                           // about alpha = 0
-//! assert!(lin.is_stable()?);
+//! let pair = lin.damp()?[0];
+//! assert!((pair.wn - 63.25).abs() < 0.01 && (pair.zeta - 0.798).abs() < 1e-3);
 //! # Ok::<(), dynsys::Error>(())
 //! ```
 
