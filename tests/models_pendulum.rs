@@ -200,8 +200,8 @@ proptest! {
         // gradient of E via dual numbers, dot f
         let x = [th, om];
         let fx = f(&p, 0.0, &x, &[0.0]);
-        let de_dth = p.energy(&[Dual64::new(th, 1.0), Dual64::from(om)]).eps;
-        let de_dom = p.energy(&[Dual64::from(th), Dual64::new(om, 1.0)]).eps;
+        let de_dth = p.energy(Dual64::new(th, 1.0), Dual64::from(om)).eps;
+        let de_dom = p.energy(Dual64::from(th), Dual64::new(om, 1.0)).eps;
         let rate = de_dth * fx[0] + de_dom * fx[1];
         let scale = de_dth.abs() * fx[0].abs() + de_dom.abs() * fx[1].abs();
         prop_assert!(rate.abs() <= 1e-14 * scale.max(1e-300), "dE/dt = {rate}");
@@ -214,8 +214,8 @@ proptest! {
         // dE/dt = -b w^2 + tau w
         let p = pendulum(1.3, 0.6, b);
         let fx = f(&p, 0.0, &[th, om], &[tau]);
-        let de_dth = p.energy(&[Dual64::new(th, 1.0), Dual64::from(om)]).eps;
-        let de_dom = p.energy(&[Dual64::from(th), Dual64::new(om, 1.0)]).eps;
+        let de_dth = p.energy(Dual64::new(th, 1.0), Dual64::from(om)).eps;
+        let de_dom = p.energy(Dual64::from(th), Dual64::new(om, 1.0)).eps;
         let rate = de_dth * fx[0] + de_dom * fx[1];
         let want = -b * om * om + tau * om;
         prop_assert!((rate - want).abs() <= 1e-12 * (1.0 + want.abs()));
@@ -331,4 +331,20 @@ fn linear_and_nonlinear_agree_for_small_swings_only() {
     // relative gap grows like theta0^2 (the period error is theta0^2 / 16)
     assert!(gaps[0] < 1e-4, "{gaps:?}");
     assert!(gaps[1] > 10.0 * gaps[0] && gaps[2] > 0.5, "{gaps:?}");
+}
+
+#[test]
+fn rk4_run_of_the_undamped_pendulum_keeps_its_energy() {
+    let p = pendulum(0.5, 1.2, 0.0);
+    let x0 = [2.5, 0.0];
+    let r = Rk4::new(1e-3)
+        .unwrap()
+        .simulate_nonlinear(&p, &|_t: f64| 0.0, &x0, 10.0)
+        .unwrap();
+    let e0 = p.energy(x0[0], x0[1]);
+    // at rest at theta0 the energy is the potential m g l (1 - cos theta0)
+    assert!((e0 - 0.5 * STANDARD_GRAVITY * 1.2 * (1.0 - 2.5f64.cos())).abs() < 1e-12 * e0);
+    for (th, om) in r.state(0).iter().zip(r.state(1)) {
+        assert!((p.energy(*th, *om) / e0 - 1.0).abs() < 1e-9);
+    }
 }

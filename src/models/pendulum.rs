@@ -187,9 +187,10 @@ impl Pendulum {
 
     /// Total mechanical energy `E = (1/2) m l^2 theta'^2 + m g l (1 - cos theta)` \[J\], zero at
     /// rest at the bottom. Conserved by the undamped, unforced model.
-    pub fn energy<T: Scalar>(&self, x: &[T]) -> T {
+    /// Generic, so its gradient can be taken exactly.
+    pub fn energy<T: Scalar>(&self, theta: T, omega: T) -> T {
         let p = &self.params;
-        x[1] * x[1] * (0.5 * self.inertia()) + (T::from(1.0) - x[0].cos()) * (p.m * p.g * p.l)
+        omega * omega * (0.5 * self.inertia()) + (T::from(1.0) - theta.cos()) * (p.m * p.g * p.l)
     }
 
     /// Torque that holds the pendulum at rest at `theta0`: `tau0 = m g l sin(theta0)` \[N·m\]
