@@ -101,6 +101,10 @@ pub struct MaglevEquilibrium {
 /// The maglev ball (4-276 … 4-280); see the [module docs](self).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "MaglevParams", into = "MaglevParams")
+)]
 pub struct Maglev {
     params: MaglevParams,
 }
@@ -225,5 +229,19 @@ impl Dynamics for Maglev {
         dx[0] = x[1];
         dx[1] = T::from(p.g) - x[2] * x[2] / (x[0] * p.m);
         dx[2] = x[2] * (-p.r / p.l) + u[0] * (1.0 / p.l);
+    }
+}
+
+/// Validates, as [`Maglev::new`]; also what deserialisation (feature `serde`) goes through.
+impl TryFrom<MaglevParams> for Maglev {
+    type Error = crate::Error;
+    fn try_from(params: MaglevParams) -> Result<Maglev> {
+        Maglev::new(params)
+    }
+}
+
+impl From<Maglev> for MaglevParams {
+    fn from(model: Maglev) -> MaglevParams {
+        model.params
     }
 }

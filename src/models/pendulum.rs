@@ -99,6 +99,10 @@ impl PendulumParams {
 /// [module docs](self).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "PendulumParams", into = "PendulumParams")
+)]
 pub struct Pendulum {
     params: PendulumParams,
 }
@@ -252,5 +256,19 @@ impl Dynamics for Pendulum {
         let j = self.inertia();
         dx[0] = x[1];
         dx[1] = -(x[0].sin() * (p.g / p.l)) - x[1] * (p.b / j) + u[0] * (1.0 / j);
+    }
+}
+
+/// Validates, as [`Pendulum::new`]; also what deserialisation (feature `serde`) goes through.
+impl TryFrom<PendulumParams> for Pendulum {
+    type Error = crate::Error;
+    fn try_from(params: PendulumParams) -> Result<Pendulum> {
+        Pendulum::new(params)
+    }
+}
+
+impl From<Pendulum> for PendulumParams {
+    fn from(model: Pendulum) -> PendulumParams {
+        model.params
     }
 }

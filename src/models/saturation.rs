@@ -47,6 +47,7 @@ use crate::ss::StateSpace;
 /// The chapter prints no value of `K`; the default is `K = 1`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "SaturationRaw"))]
 pub struct SaturationSystem {
     k: f64,
 }
@@ -117,5 +118,21 @@ impl Dynamics for SaturationSystem {
     fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
         dx[0] = x[1];
         dx[1] = self.nonlinearity(x[0]);
+    }
+}
+
+/// The unvalidated form deserialisation reads (feature `serde`), checked by
+/// [`SaturationSystem::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct SaturationRaw {
+    k: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<SaturationRaw> for SaturationSystem {
+    type Error = crate::Error;
+    fn try_from(raw: SaturationRaw) -> Result<SaturationSystem> {
+        SaturationSystem::new(raw.k)
     }
 }

@@ -172,6 +172,10 @@ pub struct SunTrackerSignals {
 /// The closed-loop sun tracker; see the [module docs](self).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "SunTrackerParams", into = "SunTrackerParams")
+)]
 pub struct SunTracker {
     params: SunTrackerParams,
 }
@@ -350,5 +354,19 @@ impl Dynamics for SunTracker {
     fn outputs<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], y: &mut [T]) {
         y[0] = x[0];
         y[1] = u[0] - x[0];
+    }
+}
+
+/// Validates, as [`SunTracker::new`]; also what deserialisation (feature `serde`) goes through.
+impl TryFrom<SunTrackerParams> for SunTracker {
+    type Error = crate::Error;
+    fn try_from(params: SunTrackerParams) -> Result<SunTracker> {
+        SunTracker::new(params)
+    }
+}
+
+impl From<SunTracker> for SunTrackerParams {
+    fn from(model: SunTracker) -> SunTrackerParams {
+        model.params
     }
 }
