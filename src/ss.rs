@@ -3,7 +3,7 @@
 //! `dx/dt = A x + B u`, `y = C x + D u`, dense real matrices, any number of states, inputs and
 //! outputs (the dc motor of (4-208) has two inputs, voltage and load torque).
 
-use nalgebra::{DMatrix, Dyn, FullPivLU};
+use nalgebra::{DMatrix, DVector, Dyn, FullPivLU, RowDVector};
 use num_complex::Complex64;
 
 use crate::error::{Error, Result, check_finite};
@@ -226,14 +226,19 @@ impl StateSpace {
 
     /// The transfer function from input `input` to output `output`.
     ///
-    /// Method (the one of scipy's `ss2tf`, with clean-up): the denominator is
-    /// `det(sI − A)`, the monic polynomial of A's eigenvalues; the numerator follows from the
-    /// identity `C_i adj(sI − A) B_j = det(sI − A + B_j C_i) − det(sI − A)`, so
-    /// `N = det(sI − (A − B_j C_i)) + (D_ij − 1) det(sI − A)`. Coefficients of N that are below
-    /// the rounding error of that difference (`16 n ε` times the coefficient magnitudes of the
-    /// two characteristic polynomials) are set to exactly zero, so a relative degree of 3 comes
-    /// out as 3 and not as tiny spurious leading terms. Eigenvalues are computed as in
-    /// [`poles`](Self::poles).
+    /// The denominator is `det(sI − A)`, the monic polynomial of A's eigenvalues (computed as in
+    /// [`poles`](Self::poles)). The numerator `N(s) = c adj(sI − A) b + d det(sI − A)` (c the
+    /// row of C, b the column of B, d the entry of D) is computed from its roots, the zeros,
+    /// never as a difference of two characteristic polynomials (scipy's `ss2tf` method, which
+    /// loses all accuracy when ‖N‖ is small against ‖det(sI − A)‖):
+    /// * `|d| ‖A‖ ≥ ‖b‖ ‖c‖`: `N(s) = d det(sI − (A − b c / d))`, the zeros being the
+    ///   eigenvalues of `A − b c / d`;
+    /// * otherwise `N = N₀ + d det(sI − A)` with `N₀ = c adj(sI − A) b` from the zero dynamics:
+    ///   with the relative degree r (the first Markov parameter `m = c A^{r−1} b` above its
+    ///   rounding error; exactly zero ones stay zero, so the dc motor's angle keeps relative
+    ///   degree 3), `N₀(s) = m det(sI − X)`, where X is `A − b c A^r / m` restricted to
+    ///   `ker [c; c A; …; c A^{r−1}]` (an orthonormal basis of it). If every Markov parameter
+    ///   up to `c A^{n−1} b` is negligible, `N₀ = 0`.
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for a bad output or input index; [`Error::NotConverged`] if
@@ -258,23 +263,25 @@ impl StateSpace {
         if n == 0 {
             return TransferFunction::new(&[d], &[1.0]);
         }
-        let bj = self.b.column(input);
-        let ci = self.c.row(output);
-        let a1 = &self.a - bj * ci;
-        let l0 = eigenvalues(&self.a)?;
-        let l1 = eigenvalues(&a1)?;
-        let p0 = Poly::from_roots(&l0)?;
-        let p1 = Poly::from_roots(&l1)?;
-        let m0 = magnitude_poly(&l0);
-        let m1 = magnitude_poly(&l1);
-        let tol = 16.0 * (n as f64) * f64::EPSILON;
-        let mut num = vec![0.0; n + 1];
-        for k in 0..=n {
-            let v = p1.coeff(n - k) + (d - 1.0) * p0.coeff(n - k);
-            let noise = tol * (m1[k] + (d - 1.0).abs() * m0[k]);
-            num[k] = if v.abs() <= noise { 0.0 } else { v };
+        let b: DVector<f64> = self.b.column(input).into_owned();
+        let c: RowDVector<f64> = self.c.row(output).into_owned();
+        let den = Poly::from_roots(&eigenvalues(&self.a)?)?;
+        let norm_a = self.a.norm();
+        let num = if d != 0.0 && d.abs() * norm_a >= b.norm() * c.norm() {
+            let m = &self.a - &b * &c / d;
+            Poly::from_roots(&eigenvalues(&m)?)?.scale(d)
+        } else {
+            let n0 = zero_dynamics_numerator(&self.a, &b, &c)?;
+            &n0 + &den.scale(d)
+        };
+        if !num.is_finite() {
+            return Err(Error::NotConverged {
+                what: "transfer-function numerator (non-finite coefficients)".into(),
+                iterations: 0,
+                residual: f64::NAN,
+            });
         }
-        TransferFunction::from_polys(Poly::new(&num)?, p0)
+        TransferFunction::from_polys(num, den)
     }
 
     /// Every transfer function, `[output][input]`.
@@ -480,11 +487,16 @@ pub(crate) fn well_conditioned(lu: &FullPivLU<f64, Dyn, Dyn>) -> bool {
 
 /// Eigenvalues of a real square matrix, with those indistinguishable from 0 snapped to 0.
 pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex64>> {
+    eigenvalues_scaled(m, 0.0)
+}
+
+/// As [`eigenvalues`], snapping to 0 those within `16 n ε max(‖m‖, scale)` of the origin.
+fn eigenvalues_scaled(m: &DMatrix<f64>, scale: f64) -> Result<Vec<Complex64>> {
     let n = m.nrows();
     if n == 0 {
         return Ok(Vec::new());
     }
-    let norm = m.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let norm = m.iter().map(|v| v * v).sum::<f64>().sqrt().max(scale);
     let mut bal = m.clone();
     nalgebra::linalg::balancing::balance_parlett_reinsch(&mut bal);
     let schur = nalgebra::linalg::Schur::try_new(bal, f64::EPSILON, 100_000).ok_or_else(|| {
@@ -519,14 +531,98 @@ pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex64>> {
     Ok(out)
 }
 
-/// Coefficients (highest power first) of `prod (s + |λ_i|)`: the magnitude of each
-/// characteristic-polynomial coefficient's terms, the scale of its rounding error.
-fn magnitude_poly(l: &[Complex64]) -> Vec<f64> {
-    let mut c = vec![1.0];
-    for z in l {
-        c = crate::poly::convolve(&c, &[1.0, z.norm()]);
+/// `c adj(sI − A) b` of a SISO triple, from the Markov parameters and the zero dynamics (see
+/// [`StateSpace::transfer_function`]).
+fn zero_dynamics_numerator(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    c: &RowDVector<f64>,
+) -> Result<Poly> {
+    let n = a.nrows();
+    let abs_a = a.abs();
+    let abs_b = b.abs();
+    // rows c A^k (k < r) and the Markov parameters c A^k b, with a running rounding-error bound
+    // 16 (n + 1)(k + 1) ε |c| |A|^k |b|
+    let mut rows: Vec<RowDVector<f64>> = Vec::new();
+    let mut w = c.clone();
+    let mut w_abs = c.abs();
+    let mut found = None;
+    for k in 0..n {
+        let mk = w.dot(&b.transpose());
+        let bound =
+            16.0 * ((n + 1) * (k + 1)) as f64 * f64::EPSILON * w_abs.dot(&abs_b.transpose());
+        rows.push(w.clone());
+        if mk != 0.0 && mk.abs() > bound {
+            found = Some(mk);
+            break;
+        }
+        w = &w * a;
+        w_abs = &w_abs * &abs_a;
     }
-    c
+    let Some(m) = found else {
+        return Ok(Poly::zero());
+    };
+    let r = rows.len();
+    if r == n {
+        return Ok(Poly::constant(m));
+    }
+    // w_r = c A^r
+    let wr = &rows[r - 1] * a;
+    let basis = orthonormal_complement(&rows);
+    let pa = a - b * &wr / m;
+    let x = basis.transpose() * &pa * &basis;
+    // zeros indistinguishable from 0 at the scale of A − b c A^r / m are exactly 0 (a motor's
+    // speed output has the factor s of its angle's integrator)
+    Ok(Poly::from_roots(&eigenvalues_scaled(&x, pa.norm())?)?.scale(m))
+}
+
+/// An orthonormal basis (as columns) of the vectors orthogonal to every given row: modified
+/// Gram-Schmidt (twice) on the normalised rows, then completed greedily with the unit vectors
+/// of largest residual.
+fn orthonormal_complement(rows: &[RowDVector<f64>]) -> DMatrix<f64> {
+    let n = rows[0].len();
+    let mut q: Vec<DVector<f64>> = Vec::with_capacity(n);
+    let project_out = |q: &[DVector<f64>], mut x: DVector<f64>| {
+        for _ in 0..2 {
+            for e in q {
+                let t = e.dot(&x);
+                x.axpy(-t, e, 1.0);
+            }
+        }
+        x
+    };
+    for row in rows {
+        let x = project_out(&q, row.transpose());
+        let nx = x.norm();
+        let scale = row.norm();
+        if nx > 1e-12 * scale && nx > 0.0 {
+            q.push(x / nx);
+        }
+    }
+    while q.len() < n {
+        let (best, nbest) = (0..n)
+            .map(|i| {
+                let x = project_out(
+                    &q,
+                    DVector::from_fn(n, |k, _| if k == i { 1.0 } else { 0.0 }),
+                );
+                let nx = x.norm();
+                (x, nx)
+            })
+            .fold((DVector::zeros(n), -1.0), |acc, cand| {
+                if cand.1 > acc.1 { cand } else { acc }
+            });
+        q.push(best / nbest);
+    }
+    // the kernel has dimension n − r (the rows are independent when the Markov parameters
+    // before the last are zero); should rounding have dropped a row, keep the last n − r
+    let dim = n - rows.len().min(n);
+    let cols = &q[n - dim..];
+    let mut out = DMatrix::zeros(n, dim);
+    for (j, col) in cols.iter().enumerate() {
+        out.set_column(j, col);
+    }
+    out
 }
 
 #[cfg(test)]

@@ -150,7 +150,9 @@ fn mimo_freq_error(sys: &StateSpace, w: &[f64], want: &Value) -> f64 {
 /// * per coefficient for the numerator over the coefficients at least 1e-3 of the largest one
 ///   (smaller ones come out of cancellation): ≤ 1e-9.
 ///
-/// The degree must match exactly (no spurious leading terms, no lost ones).
+/// The degree must match exactly (no spurious leading terms, no lost ones). Measured worst over
+/// the 58 transfer functions: normwise 4e-14 (numerator) and 6e-14 (denominator), per
+/// coefficient 3e-13 and 6e-14; python-control's own ss2tf is at 1.8e-13 normwise.
 #[test]
 fn ss_to_tf_coefficients_match_exact_reference() {
     let d = data();
@@ -189,7 +191,7 @@ fn ss_to_tf_coefficients_match_exact_reference() {
 }
 
 /// The same cases: poles (numpy's eig, tolerance 1e-9 relative to max(1, |p|) — the random
-/// matrices have well-conditioned eigenvalues, measured worst about 1e-13), dc gains (python-control,
+/// matrices have well-conditioned eigenvalues, measured worst 2e-14), dc gains (python-control,
 /// 1e-9 relative to the largest entry) and frequency responses of the model and of its
 /// transfer functions (python-control, 1e-9 relative as [`freq_error`]).
 #[test]
@@ -241,7 +243,7 @@ fn ss_poles_dc_gain_and_freq_response_match_python_control() {
 ///   Horner on well-scaled coefficients and an n ≤ 8 linear solve lose only a few ulps (for
 ///   the realisation relative to max(|G|, |D|), see below);
 /// * poles and zeros against numpy's `roots`: 1e-9 relative to max(1, |r|) (separated
-///   roots; both sides are backward-stable companion eigenvalues, measured ~1e-14);
+///   roots; both sides are backward-stable companion eigenvalues, measured 4e-14);
 /// * dc gain: 1e-12 relative (the realisation's relative to max(|G(0)|, |D|)).
 #[test]
 fn tf_freq_response_poles_zeros_dc_gain_match_python_control() {
@@ -360,7 +362,7 @@ fn siso_interconnections_match_python_control() {
 
 /// MIMO series / parallel / feedback (both signs, D matrices zero and non-zero) in state space
 /// against python-control: frequency responses at three frequencies within 1e-10 relative to
-/// the largest entry (an (n1+n2)-state complex solve; measured ~1e-15), the state count, and
+/// the largest entry (an (n1+n2)-state complex solve; measured 3e-15), the state count, and
 /// the poles within 1e-9 relative to max(1, |p|).
 #[test]
 fn mimo_interconnections_match_python_control() {
