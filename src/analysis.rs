@@ -59,7 +59,8 @@ pub fn damp(poles: &[Complex64]) -> Vec<PoleInfo> {
 /// `ζ = −(p1 + p2) / (2 ω_n)`, which [`damp`] (one real pole at a time) does not show.
 ///
 /// # Errors
-/// [`Error::Invalid`] unless `p` has degree 2 with `c / a > 0` (ω_n real and non-zero).
+/// [`Error::Invalid`] unless `p` has degree 2 with `c / a > 0` (ω_n real and non-zero) and
+/// ω_n and ζ are finite (no overflow).
 ///
 /// ```
 /// use dynsys::{analysis::second_order, Poly};
@@ -80,7 +81,13 @@ pub fn second_order(p: &Poly) -> Result<(f64, f64)> {
         });
     }
     let wn = (c[2] / c[0]).sqrt();
-    Ok((wn, c[1] / c[0] / (2.0 * wn)))
+    let zeta = c[1] / c[0] / (2.0 * wn);
+    if !(wn.is_finite() && zeta.is_finite()) {
+        return Err(Error::Invalid {
+            what: format!("second_order: w_n or zeta of {p} overflows f64"),
+        });
+    }
+    Ok((wn, zeta))
 }
 
 /// Time constants `τ = −1/p` of the real, non-zero poles, largest first. Negative values

@@ -79,8 +79,8 @@ impl Poly {
     /// with positive imaginary part is paired with the closest root of negative imaginary part.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite root; [`Error::Invalid`] when the complex roots
-    /// do not pair up into conjugates.
+    /// [`Error::NonFinite`] for a non-finite root, or when the coefficients overflow f64;
+    /// [`Error::Invalid`] when the complex roots do not pair up into conjugates.
     ///
     /// ```
     /// use dynsys::Poly;
@@ -141,6 +141,10 @@ impl Poly {
             let im = 0.5 * (r.im - l.im);
             coeffs = convolve(&coeffs, &[1.0, -2.0 * re, re * re + im * im]);
         }
+        check_finite(
+            "coefficients of the polynomial from roots (overflow)",
+            &coeffs,
+        )?;
         Ok(Poly::from_vec_unchecked(coeffs))
     }
 
@@ -242,8 +246,8 @@ impl Poly {
     ///
     /// # Errors
     /// [`Error::NonFinite`] for non-finite coefficients, [`Error::Invalid`] for the zero
-    /// polynomial (every number is a root), [`Error::NotConverged`] if the eigenvalue iteration
-    /// fails.
+    /// polynomial (every number is a root) and when dividing by the leading coefficient
+    /// overflows, [`Error::NotConverged`] if the eigenvalue iteration fails.
     ///
     /// ```
     /// use dynsys::Poly;
@@ -261,6 +265,14 @@ impl Poly {
         let k0 = self.zeros_at_origin();
         let mut roots = vec![Complex64::new(0.0, 0.0); k0];
         let p = self.shift_down(k0).monic();
+        if !p.is_finite() {
+            return Err(Error::Invalid {
+                what: format!(
+                    "roots of {self}: dividing by the leading coefficient overflows f64 (the \
+                     roots are beyond its range)"
+                ),
+            });
+        }
         let c = p.coeffs();
         let n = p.degree();
         match n {
@@ -275,15 +287,15 @@ impl Poly {
                 for i in 1..n {
                     comp[(i, i - 1)] = 1.0;
                 }
-                nalgebra::linalg::balancing::balance_parlett_reinsch(&mut comp);
-                let schur = nalgebra::linalg::Schur::try_new(comp, f64::EPSILON, 10_000)
-                    .ok_or_else(|| Error::NotConverged {
+                let eig = crate::ss::schur_eigenvalues(comp, 10_000).ok_or_else(|| {
+                    Error::NotConverged {
                         what: "companion-matrix eigenvalues (Schur iteration)".into(),
                         iterations: 10_000,
                         residual: f64::NAN,
-                    })?;
+                    }
+                })?;
                 let dp = p.derivative();
-                for z in schur.complex_eigenvalues().iter() {
+                for z in eig.iter() {
                     roots.push(polish_root(&p, &dp, *z));
                 }
                 // polishing may break exact conjugacy; restore it
@@ -294,8 +306,15 @@ impl Poly {
     }
 }
 
-/// Roots of s^2 + b s + c without cancellation.
+/// Roots of s^2 + b s + c without cancellation (and without overflow: b and c are scaled by
+/// a power of two `σ ≈ max(|b|, √|c|)` first, the roots scaled back).
 fn quadratic_roots(b: f64, c: f64) -> [Complex64; 2] {
+    let big = b.abs().max(c.abs().sqrt());
+    if big > 1e150 || (big < 1e-150 && big > 0.0) {
+        let sigma = 2f64.powi(big.log2().round() as i32);
+        let r = quadratic_roots(b / sigma, c / sigma / sigma);
+        return [r[0] * sigma, r[1] * sigma];
+    }
     let disc = b * b - 4.0 * c;
     if disc >= 0.0 {
         let q = -0.5 * (b + b.signum() * disc.sqrt());

@@ -485,6 +485,34 @@ pub(crate) fn well_conditioned(lu: &FullPivLU<f64, Dyn, Dyn>) -> bool {
     umin > 16.0 * n as f64 * f64::EPSILON * umax
 }
 
+/// Eigenvalues of a real square matrix with finite entries: the matrix is first scaled by a
+/// power of two so that its largest entry is about 1 (exact, and it keeps the norms computed
+/// by the balancing from overflowing — with a column norm of ∞ nalgebra's
+/// `balance_parlett_reinsch` never terminates), then balanced, reduced to real Schur form and
+/// the eigenvalues scaled back. `None` if the iteration fails or a result is not finite.
+pub(crate) fn schur_eigenvalues(mut m: DMatrix<f64>, max_iter: usize) -> Option<Vec<Complex64>> {
+    let n = m.nrows();
+    let amax = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    if !amax.is_finite() {
+        return None;
+    }
+    if amax == 0.0 {
+        return Some(vec![Complex64::new(0.0, 0.0); n]);
+    }
+    let sigma = 2f64.powi((amax.log2().round() as i32).clamp(-1000, 1000));
+    m /= sigma;
+    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, max_iter)?;
+    let out: Vec<Complex64> = schur
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z * sigma)
+        .collect();
+    out.iter()
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+        .then_some(out)
+}
+
 /// Eigenvalues of a real square matrix, with those indistinguishable from 0 snapped to 0.
 pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex64>> {
     eigenvalues_scaled(m, 0.0)
@@ -496,19 +524,14 @@ fn eigenvalues_scaled(m: &DMatrix<f64>, scale: f64) -> Result<Vec<Complex64>> {
     if n == 0 {
         return Ok(Vec::new());
     }
-    let norm = m.iter().map(|v| v * v).sum::<f64>().sqrt().max(scale);
-    let mut bal = m.clone();
-    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut bal);
-    let schur = nalgebra::linalg::Schur::try_new(bal, f64::EPSILON, 100_000).ok_or_else(|| {
-        Error::NotConverged {
-            what: "eigenvalues (real Schur iteration)".into(),
-            iterations: 100_000,
-            residual: f64::NAN,
-        }
+    let norm = m.norm().max(scale);
+    let eig = schur_eigenvalues(m.clone(), 100_000).ok_or_else(|| Error::NotConverged {
+        what: "eigenvalues (real Schur iteration)".into(),
+        iterations: 100_000,
+        residual: f64::NAN,
     })?;
     let snap = 16.0 * n as f64 * f64::EPSILON * norm;
-    let mut out: Vec<Complex64> = schur
-        .complex_eigenvalues()
+    let mut out: Vec<Complex64> = eig
         .iter()
         .map(|z| {
             if z.norm() <= snap {
