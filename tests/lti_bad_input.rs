@@ -7,7 +7,12 @@ use dynsys::prelude::*;
 use nalgebra::dmatrix;
 use proptest::prelude::*;
 
-fn ss(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, d: DMatrix<f64>) -> Result<StateSpace> {
+fn ss(
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+) -> dynsys::Result<StateSpace> {
     StateSpace::new(a, b, c, d)
 }
 
@@ -232,7 +237,7 @@ fn second_order_bad_input() {
 // ------------------------------------------------------------------ StateSpace
 
 fn expect_mismatch(
-    r: Result<StateSpace>,
+    r: dynsys::Result<StateSpace>,
     matrix: &str,
     expected: (usize, usize),
     found: (usize, usize),
