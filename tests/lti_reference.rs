@@ -142,6 +142,7 @@ fn mimo_freq_error(sys: &StateSpace, w: &[f64], want: &Value) -> f64 {
 /// `StateSpace::transfer_function` on random stable systems up to order 10 (SISO and MIMO,
 /// A scaled by 0.1 … 10, D zero or random) against the exact coefficients.
 ///
+///
 /// Relative error after normalising the denominator monic (the reference is monic):
 /// * normwise ‖a − b‖₂ / ‖b‖₂ over each polynomial's coefficients: must be ≤ 1e-9 (the
 ///   requirement of SPEC §1);
@@ -150,9 +151,15 @@ fn mimo_freq_error(sys: &StateSpace, w: &[f64], want: &Value) -> f64 {
 /// * per coefficient for the numerator over the coefficients at least 1e-3 of the largest one
 ///   (smaller ones come out of cancellation): ≤ 1e-9.
 ///
-/// The degree must match exactly (no spurious leading terms, no lost ones). Measured worst over
-/// the 58 transfer functions: normwise 4e-14 (numerator) and 6e-14 (denominator), per
-/// coefficient 3e-13 and 6e-14; python-control's own ss2tf is at 1.8e-13 normwise.
+/// Also structured cases: banded A with b = e1, c = e_n (relative degree 3 … 5, exactly zero
+/// Markov parameters) and non-minimal models (uncontrollable or unobservable blocks, so poles
+/// cancel against zeros).
+///
+/// The degree must match exactly (no spurious leading terms, no lost ones — python-control's
+/// ss2tf gets this wrong on the banded cases, returning noise leading coefficients). Measured
+/// worst over the 71 transfer functions: normwise 4e-14 (numerator) and 6e-14 (denominator),
+/// per coefficient 4e-13 and 6e-14; python-control's own ss2tf is at 1.8e-13 normwise on the
+/// random cases.
 #[test]
 fn ss_to_tf_coefficients_match_exact_reference() {
     let d = data();

@@ -154,6 +154,53 @@ for k, (n, m, p) in enumerate(shapes):
         "w": w,
         "freq": freq_ss(model, w),
     })
+# Structured cases (their own generator, so the random ss cases above do not change): banded A
+# with b = e1, c = e_n gives Markov parameters c A^k b that are exactly zero for k < r - 1
+# (relative degree r > 1, exactly, also in floating point); block-diagonal A with a block that b
+# does not reach or c does not see gives pole-zero cancellations (non-minimal realisations).
+rng_s = np.random.default_rng(SEED + 1)
+structured = []
+for n, band in [(4, 1), (5, 2), (6, 2), (7, 3), (8, 2), (9, 4), (10, 3)]:
+    a = rng_s.standard_normal((n, n))
+    a = np.tril(np.triu(a, -band), 1)  # lower bandwidth `band`, one superdiagonal
+    a = a - (np.max(np.linalg.eigvals(a).real) + rng_s.uniform(0.1, 1.0)) * np.eye(n)
+    b = np.zeros((n, 1))
+    b[0, 0] = rng_s.uniform(0.5, 2.0)
+    c = np.zeros((1, n))
+    c[0, n - 1] = rng_s.uniform(0.5, 2.0)
+    structured.append((f"banded n={n} lower bandwidth {band} (relative degree > 1)", a, b, c,
+                       np.zeros((1, 1))))
+for n1, n2 in [(3, 2), (4, 3), (2, 4)]:
+    a1, b1, c1, _ = ssrand(n1, 1, 1)
+    a2, b2, c2, _ = ssrand(n2, 1, 1)
+    a = np.block([[a1, np.zeros((n1, n2))], [np.zeros((n2, n1)), a2]])
+    # b reaches only the first block, c sees both: the second block's poles cancel
+    b = np.vstack([b1, np.zeros((n2, 1))])
+    c = np.hstack([c1, c2])
+    structured.append((f"non-minimal: {n2} uncontrollable modes of {n1 + n2}", a, b, c,
+                       np.zeros((1, 1))))
+    # and an unobservable block, with a feedthrough
+    b = np.vstack([b1, b2])
+    c = np.hstack([c1, np.zeros((1, n2))])
+    structured.append((f"non-minimal: {n2} unobservable modes of {n1 + n2}, D = 0.5", a, b, c,
+                       np.full((1, 1), 0.5)))
+for name, a, b, c, d in structured:
+    model = control.ss(a, b, c, d)
+    num, den = ss2tf_exact(a, b, c, d, 0, 0)
+    gc = control.ss2tf(model)
+    w = [0.05, 0.7, 3.0, 20.0]
+    ss2tf_cases.append({
+        "name": name,
+        **ss_json(a, b, c, d),
+        "tf_exact": [[{"num": num, "den": den}]],
+        "tf_control": [[{"num": list(map(float, np.trim_zeros(gc.num[0][0], "f") / gc.den[0][0][0])),
+                         "den": list(map(float, gc.den[0][0] / gc.den[0][0][0]))}]],
+        "poles": sorted_roots(np.linalg.eigvals(a)),
+        "dcgain": mat(np.reshape(control.dcgain(model), (1, 1))),
+        "w": w,
+        "freq": freq_ss(model, w),
+    })
+
 print(f"python-control/scipy ss2tf vs exact: worst normwise relative error {worst_scipy:.2e}",
       file=sys.stderr)
 
