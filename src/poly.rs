@@ -287,13 +287,12 @@ impl Poly {
                 for i in 1..n {
                     comp[(i, i - 1)] = 1.0;
                 }
-                let eig = crate::ss::schur_eigenvalues(comp, 10_000).ok_or_else(|| {
-                    Error::NotConverged {
+                let eig =
+                    crate::ss::schur_eigenvalues(comp).ok_or_else(|| Error::NotConverged {
                         what: "companion-matrix eigenvalues (Schur iteration)".into(),
-                        iterations: 10_000,
+                        iterations: crate::ss::schur_budget(n),
                         residual: f64::NAN,
-                    }
-                })?;
+                    })?;
                 let dp = p.derivative();
                 for z in eig.iter() {
                     roots.push(polish_root(&p, &dp, *z));

@@ -485,29 +485,69 @@ pub(crate) fn well_conditioned(lu: &FullPivLU<f64, Dyn, Dyn>) -> bool {
     umin > 16.0 * n as f64 * f64::EPSILON * umax
 }
 
-/// Eigenvalues of a real square matrix with finite entries: the matrix is first scaled by a
-/// power of two so that its largest entry is about 1 (exact, and it keeps the norms computed
-/// by the balancing from overflowing — with a column norm of ∞ nalgebra's
-/// `balance_parlett_reinsch` never terminates), then balanced, reduced to real Schur form and
-/// the eigenvalues scaled back. `None` if the iteration fails or a result is not finite.
-pub(crate) fn schur_eigenvalues(mut m: DMatrix<f64>, max_iter: usize) -> Option<Vec<Complex64>> {
+/// Iteration budget of the real Schur iteration for an n×n matrix: LAPACK's `30 max(10, n)`.
+pub(crate) fn schur_budget(n: usize) -> usize {
+    30 * n.max(10)
+}
+
+/// Eigenvalues of a real square matrix with finite entries.
+///
+/// 1. Eigenvalues isolated by the structure are taken out exactly (the permutation step of
+///    LAPACK's `gebal`): a row or column whose off-diagonal entries (within the rows and columns
+///    not yet taken out) are all zero gives the eigenvalue on its diagonal. Integrators of
+///    companion forms and of the chapter's models come out as exact zeros this way, and
+///    nalgebra's Schur iteration, which does not converge on a nilpotent shift matrix (the
+///    realisation of `1/s³`), never sees them.
+/// 2. The rest is scaled by a power of two so that its largest entry is about 1 (exact; it keeps
+///    the norms computed by the balancing from overflowing — with a column norm of ∞ nalgebra's
+///    `balance_parlett_reinsch` never terminates), balanced, and reduced to real Schur form.
+///    Should that iteration fail, it is retried once after an orthogonal similarity (a fixed
+///    Householder reflection), which breaks exact structures the unshifted iteration stalls on.
+///
+/// `None` if the iteration fails (after [`schur_budget`] iterations, each try) or a result is
+/// not finite.
+pub(crate) fn schur_eigenvalues(m: DMatrix<f64>) -> Option<Vec<Complex64>> {
     let n = m.nrows();
-    let amax = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    if !amax.is_finite() {
-        return None;
+    let max_iter = schur_budget(n);
+    let mut active: Vec<usize> = (0..n).collect();
+    let mut out: Vec<Complex64> = Vec::with_capacity(n);
+    loop {
+        let isolated = active.iter().position(|&i| {
+            active.iter().all(|&j| j == i || m[(i, j)] == 0.0)
+                || active.iter().all(|&j| j == i || m[(j, i)] == 0.0)
+        });
+        match isolated {
+            Some(k) => {
+                let i = active.remove(k);
+                out.push(Complex64::new(m[(i, i)], 0.0));
+            }
+            None => break,
+        }
     }
-    if amax == 0.0 {
-        return Some(vec![Complex64::new(0.0, 0.0); n]);
+    if !active.is_empty() {
+        let mut rest = m.select_rows(&active).select_columns(&active);
+        let amax = rest.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if !amax.is_finite() {
+            return None;
+        }
+        let sigma = 2f64.powi((amax.log2().round() as i32).clamp(-1000, 1000));
+        rest /= sigma;
+        let schur = |mut x: DMatrix<f64>| {
+            nalgebra::linalg::balancing::balance_parlett_reinsch(&mut x);
+            nalgebra::linalg::Schur::try_new(x, f64::EPSILON, max_iter)
+        };
+        let eig = match schur(rest.clone()) {
+            Some(t) => t.complex_eigenvalues(),
+            None => {
+                // H = I − 2 v vᵀ / (vᵀ v), v = (1, 2, …, k): orthogonal and symmetric
+                let k = rest.nrows();
+                let v = DVector::from_fn(k, |i, _| (i + 1) as f64);
+                let h = DMatrix::identity(k, k) - &v * v.transpose() * (2.0 / v.norm_squared());
+                schur(&h * rest * &h)?.complex_eigenvalues()
+            }
+        };
+        out.extend(eig.iter().map(|z| z * sigma));
     }
-    let sigma = 2f64.powi((amax.log2().round() as i32).clamp(-1000, 1000));
-    m /= sigma;
-    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
-    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, max_iter)?;
-    let out: Vec<Complex64> = schur
-        .complex_eigenvalues()
-        .iter()
-        .map(|z| z * sigma)
-        .collect();
     out.iter()
         .all(|z| z.re.is_finite() && z.im.is_finite())
         .then_some(out)
@@ -525,9 +565,9 @@ fn eigenvalues_scaled(m: &DMatrix<f64>, scale: f64) -> Result<Vec<Complex64>> {
         return Ok(Vec::new());
     }
     let norm = m.norm().max(scale);
-    let eig = schur_eigenvalues(m.clone(), 100_000).ok_or_else(|| Error::NotConverged {
+    let eig = schur_eigenvalues(m.clone()).ok_or_else(|| Error::NotConverged {
         what: "eigenvalues (real Schur iteration)".into(),
-        iterations: 100_000,
+        iterations: schur_budget(n),
         residual: f64::NAN,
     })?;
     let snap = 16.0 * n as f64 * f64::EPSILON * norm;

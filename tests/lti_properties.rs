@@ -356,3 +356,74 @@ proptest! {
         }
     }
 }
+
+// ------------------------------------------------------------------ closed forms
+
+/// Chains of integrators 1/s^k and k integrators in front of a first-order lag (the
+/// realisations of the chapter's double integrator (4-S1) and motor angle are of this kind):
+/// poles exactly 0 (not ε^{1/k}-scattered, not a failed iteration — nalgebra's Schur iteration
+/// alone does not converge on the 3×3 shift matrix), and the round trip exact.
+#[test]
+fn integrator_chains_have_exact_zero_poles() {
+    for k in 1..=8 {
+        let mut den = vec![1.0];
+        den.extend(std::iter::repeat_n(0.0, k));
+        let g = TransferFunction::new(&[2.0], &den).unwrap();
+        let ss = g.to_state_space().unwrap();
+        let p = ss.poles().unwrap();
+        assert_eq!(p.len(), k);
+        assert!(p.iter().all(|z| z.norm() == 0.0), "1/s^{k}: {p:?}");
+        assert!(g.poles().unwrap().iter().all(|z| z.norm() == 0.0));
+        let back = ss.transfer_function(0, 0).unwrap();
+        assert_eq!(back.normalized().den().coeffs(), &den[..], "1/s^{k}");
+        assert_eq!(back.normalized().num().coeffs(), &[2.0], "1/s^{k}");
+        assert_eq!(ss.dc_gain().unwrap()[(0, 0)], f64::INFINITY);
+
+        // s^k (s + 3): k exact zeros and −3
+        let mut den = vec![1.0, 3.0];
+        den.extend(std::iter::repeat_n(0.0, k));
+        let g = TransferFunction::new(&[1.0, 1.0], &den).unwrap();
+        let ss = g.to_state_space().unwrap();
+        let mut p = ss.poles().unwrap();
+        p.sort_by(|a, b| a.re.total_cmp(&b.re));
+        assert!((p[0].re + 3.0).abs() <= 1e-14 && p[0].im == 0.0, "{p:?}");
+        assert!(p[1..].iter().all(|z| z.norm() == 0.0), "{p:?}");
+        let back = ss.transfer_function(0, 0).unwrap();
+        assert!(back.approx_eq(&g, 1e-14), "{back}");
+    }
+}
+
+/// Roots of s^n ∓ 1 are the n-th roots of ±1, e^{iπ(2j + [1])/n}. Their companion matrix is a
+/// (signed) cyclic permutation, an orthogonal matrix on which the unshifted QR iteration makes
+/// no progress — the case the eigenvalue routine's retry after a Householder similarity is for.
+/// Tolerance 1e-12 absolute (|r| = 1).
+#[test]
+fn roots_of_unity() {
+    for n in 3..=9 {
+        for sign in [1.0f64, -1.0] {
+            let mut c = vec![1.0];
+            c.extend(std::iter::repeat_n(0.0, n - 1));
+            c.push(-sign); // s^n − sign
+            let offset = if sign > 0.0 { 0.0 } else { 1.0 };
+            let want: Vec<Complex64> = (0..n)
+                .map(|j| {
+                    Complex64::from_polar(
+                        1.0,
+                        std::f64::consts::PI * (2.0 * j as f64 + offset) / n as f64,
+                    )
+                })
+                .collect();
+            let r = Poly::new(&c).unwrap().roots().unwrap();
+            assert!(root_error(&r, &want) <= 1e-12, "s^{n} - {sign}: {r:?}");
+            let ss = TransferFunction::new(&[1.0], &c)
+                .unwrap()
+                .to_state_space()
+                .unwrap();
+            let p = ss.poles().unwrap();
+            assert!(
+                root_error(&p, &want) <= 1e-12,
+                "poles of 1/(s^{n} - {sign}): {p:?}"
+            );
+        }
+    }
+}
