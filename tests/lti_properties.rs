@@ -252,10 +252,24 @@ proptest! {
     }
 
     /// The frequency response of a state-space model and of its transfer functions agree:
-    /// 1e-9 relative to max(|g|, largest entry at that ω) (measured worst 4e-14).
+    /// 1e-9 relative to max(|g|, largest entry at that ω) (measured worst 4e-14); and
+    /// ss → tf → ss gives the same frequency response (the realisations differ; measured 5e-14).
     #[test]
     fn ss_and_its_transfer_functions_agree(sys in rand_ss(7)) {
         let tfs = sys.transfer_functions().unwrap();
+        for (i, row) in tfs.iter().enumerate() {
+            for (j, g) in row.iter().enumerate() {
+                let again = g.to_state_space().unwrap();
+                prop_assert_eq!(again.n_states(), sys.n_states());
+                for w in W {
+                    let s = Complex64::new(0.0, w);
+                    let want = sys.eval(s);
+                    let scale = want.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+                    let e = (again.eval(s)[(0, 0)] - want[(i, j)]).norm() / scale;
+                    prop_assert!(e <= 1e-9, "ss -> tf -> ss ({i},{j}) at w = {w}: {e:e}");
+                }
+            }
+        }
         for w in W {
             let s = Complex64::new(0.0, w);
             let g = sys.eval(s);
@@ -298,7 +312,8 @@ proptest! {
     /// of the parts' values (1e-12 relative to the sum of the two terms' magnitudes), and the
     /// closed-loop value against G / (1 ∓ G H) both from the transfer function and in state
     /// space (1e-9 relative: near a closed-loop pole the value is large and sensitive;
-    /// measured 1e-14 and 5e-14).
+    /// measured 1e-14 and 5e-14); the state-space loop's transfer function is the
+    /// transfer-function loop (1e-9 normwise; measured 4e-14).
     #[test]
     fn feedback_denominator_is_d1d2_plus_n1n2((g, h) in rand_tf_pair(4), re in -1.0f64..1.0, im in 0.1f64..10.0) {
         let (gt, ht) = (build(&g), build(&h));
@@ -323,6 +338,12 @@ proptest! {
             prop_assert_eq!(ssc.n_states(), cl.den().degree());
             let e = (ssc.eval(s)[(0, 0)] - t).norm() / t.norm();
             prop_assert!(e <= 1e-9, "{sign:?}: state-space closed loop {e:e}");
+            // and back to a transfer function: the same closed loop, same degrees
+            let back = ssc.transfer_function(0, 0).unwrap().normalized();
+            let want = cl.normalized();
+            let en = normwise(back.num().coeffs(), want.num().coeffs());
+            let ed = normwise(back.den().coeffs(), want.den().coeffs());
+            prop_assert!(en <= 1e-9 && ed <= 1e-9, "{sign:?}: {back:?} vs {want:?}: {en:e} {ed:e}");
         }
     }
 
