@@ -148,9 +148,11 @@ impl StateSpace {
         self.c.nrows()
     }
 
-    /// Poles: eigenvalues of A (nalgebra's real Schur form of the balanced matrix).
+    /// Poles: eigenvalues of A, sorted by real part, then imaginary part.
     ///
-    /// Eigenvalues within `16 n ε ‖A‖` of the origin — below the backward error of the
+    /// Eigenvalues that the structure of A isolates (a row or column with zero off-diagonal
+    /// entries, as an integrator's column in a companion form) are taken out exactly; the rest
+    /// come from nalgebra's real Schur form of the scaled and balanced matrix. Eigenvalues within `16 n ε ‖A‖` of the origin — below the backward error of the
     /// eigenvalue computation — are returned as exactly 0, so integrators stay integrators.
     ///
     /// # Errors
@@ -239,6 +241,9 @@ impl StateSpace {
     ///   degree 3), `N₀(s) = m det(sI − X)`, where X is `A − b c A^r / m` restricted to
     ///   `ker [c; c A; …; c A^{r−1}]` (an orthonormal basis of it). If every Markov parameter
     ///   up to `c A^{n−1} b` is negligible, `N₀ = 0`.
+    ///
+    /// Against exact (rational-arithmetic) coefficients of random stable systems up to order 10,
+    /// the coefficients are within 1e-13 normwise relative (`tests/lti_reference.rs`).
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for a bad output or input index; [`Error::NotConverged`] if
