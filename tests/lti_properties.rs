@@ -235,10 +235,16 @@ proptest! {
     }
 
     /// tf → ss → tf gives the same normalised transfer function (same degrees, coefficients
-    /// 1e-9 normwise relative — SPEC's bound for ss → tf; measured worst 1.5e-11 over 1500
-    /// cases, 1.1e-8 before the numerator was computed from its zeros: the committed
-    /// regression, a numerator 0.5 s + 0.1 over a seventh-order denominator with coefficients
-    /// up to 5e5), strictly proper and biproper.
+    /// normwise relative), strictly proper and biproper.
+    ///
+    /// Tolerance: denominator 1e-9 (SPEC's bound for ss → tf). Numerator 1e-9 plus
+    /// 1e-12 · |b0| ‖a‖ / ‖b‖ (monic a = denominator, b = numerator, b0 = D): the canonical
+    /// realisation stores C = b − a b0, whose rounding is relative to ‖a b0‖, not to ‖b‖, so
+    /// a biproper G whose numerator is small against b0 × its denominator loses those digits
+    /// in tf → ss already (measured, over 3000 cases: strictly proper worst 2e-11, biproper
+    /// worst 1.6e-10 at |b0| ‖a‖ / ‖b‖ ≈ 3e4). Before the numerator was computed from its
+    /// zeros, the committed regression (0.5 s + 0.1 over a seventh-order denominator with
+    /// coefficients up to 5e5) was off by 1.1e-8.
     #[test]
     fn tf_ss_tf_round_trip(t in rand_tf(7)) {
         let g = build(&t);
@@ -246,9 +252,13 @@ proptest! {
         prop_assert_eq!(ss.n_states(), g.den().degree());
         let back = ss.transfer_function(0, 0).unwrap().normalized();
         let g = g.normalized();
-        let en = normwise(back.num().coeffs(), g.num().coeffs());
-        let ed = normwise(back.den().coeffs(), g.den().coeffs());
-        prop_assert!(en <= 1e-9 && ed <= 1e-9, "{back:?}\nvs {g:?}: {en:e} {ed:e}");
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let (a, b) = (g.den().coeffs(), g.num().coeffs());
+        let b0 = if b.len() == a.len() { b[0] } else { 0.0 };
+        let tol_num = 1e-9 + 1e-12 * b0.abs() * norm(a) / norm(b);
+        let en = normwise(back.num().coeffs(), b);
+        let ed = normwise(back.den().coeffs(), a);
+        prop_assert!(en <= tol_num && ed <= 1e-9, "{back:?}\nvs {g:?}: {en:e} {ed:e}");
     }
 
     /// The frequency response of a state-space model and of its transfer functions agree:
