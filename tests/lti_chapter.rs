@@ -311,3 +311,31 @@ fn dc_gain_finite_and_infinite() {
         }
     }
 }
+
+/// All six transfer functions of the dc motor (4-208) against the closed forms derived from
+/// (4-200 … 4-207) with Δ(s) = La Jm s² + (Ra Jm + Bm La) s + Ra Bm + Ki Kb:
+/// ia/ea = (Jm s + Bm)/Δ, ia/TL = Kb/Δ, wm/ea = Ki/Δ, wm/TL = −(La s + Ra)/Δ, and theta = wm/s.
+/// The realisation keeps the angle's integrator, so the current and speed entries carry a
+/// factor s in numerator and denominator (compared as written, 1e-12 relative), and the angle
+/// entries' relative degree is exactly 3 (ea) and 2 (TL).
+#[test]
+fn dc_motor_transfer_functions_4_209() {
+    let (ra, la, ki, kb, jm, bm) = (FIN.ra, FIN.la, FIN.ki, FIN.kb, FIN.jm, FIN.bm);
+    let delta = [la * jm, ra * jm + bm * la, ra * bm + ki * kb];
+    let s_delta = [delta[0], delta[1], delta[2], 0.0];
+    let motor = dc_motor(DMatrix::identity(3, 3));
+    let want: [[(Vec<f64>, &[f64]); 2]; 3] = [
+        [(vec![jm, bm, 0.0], &s_delta), (vec![kb, 0.0], &s_delta)],
+        [(vec![ki, 0.0], &s_delta), (vec![-la, -ra, 0.0], &s_delta)],
+        [(vec![ki], &s_delta), (vec![-la, -ra], &s_delta)],
+    ];
+    for (i, row) in want.iter().enumerate() {
+        for (j, (num, den)) in row.iter().enumerate() {
+            let w = TransferFunction::new(num, den).unwrap();
+            let g = motor.transfer_function(i, j).unwrap();
+            assert!(g.approx_eq(&w, 1e-12), "({i},{j}): {g}\nvs\n{w}");
+        }
+    }
+    assert_eq!(motor.transfer_function(2, 0).unwrap().relative_degree(), 3);
+    assert_eq!(motor.transfer_function(2, 1).unwrap().relative_degree(), 2);
+}
