@@ -310,9 +310,21 @@ impl Poly {
 fn quadratic_roots(b: f64, c: f64) -> [Complex64; 2] {
     let big = b.abs().max(c.abs().sqrt());
     if big > 1e150 || (big < 1e-150 && big > 0.0) {
-        let sigma = 2f64.powi(big.log2().round() as i32);
+        let sigma = 2f64.powi((big.log2().floor() as i32).clamp(-1022, 1023));
         let r = quadratic_roots(b / sigma, c / sigma / sigma);
-        return [r[0] * sigma, r[1] * sigma];
+        let (r0, r1) = (r[0] * sigma, r[1] * sigma);
+        if r0.im == 0.0 && r1.im == 0.0 {
+            // the smaller real root from the product c (c / sigma^2 may have underflowed)
+            let (large, _) = if r0.norm() >= r1.norm() {
+                (r0, r1)
+            } else {
+                (r1, r0)
+            };
+            if large.re != 0.0 {
+                return [large, Complex64::new(c / large.re, 0.0)];
+            }
+        }
+        return [r0, r1];
     }
     let disc = b * b - 4.0 * c;
     if disc >= 0.0 {

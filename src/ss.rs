@@ -535,7 +535,7 @@ pub(crate) fn schur_eigenvalues(m: DMatrix<f64>) -> Option<Vec<Complex64>> {
         if !amax.is_finite() {
             return None;
         }
-        let sigma = 2f64.powi((amax.log2().round() as i32).clamp(-1000, 1000));
+        let sigma = 2f64.powi((amax.log2().floor() as i32).clamp(-1022, 1023));
         rest /= sigma;
         let schur = |mut x: DMatrix<f64>| {
             nalgebra::linalg::balancing::balance_parlett_reinsch(&mut x);

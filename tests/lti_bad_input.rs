@@ -577,7 +577,10 @@ proptest! {
             Ok(p) => {
                 prop_assert!(first_non_finite(&c).is_none());
                 match p.roots() {
-                    Ok(r) => prop_assert_eq!(r.len(), p.degree()),
+                    Ok(r) => {
+                        prop_assert_eq!(r.len(), p.degree());
+                        prop_assert!(r.iter().all(|z| z.re.is_finite() && z.im.is_finite()), "{:?}", r);
+                    }
                     Err(e) => prop_assert!(
                         matches!(e, Error::Invalid { .. } | Error::NotConverged { .. }),
                         "{:?}", e
@@ -684,4 +687,35 @@ fn huge_but_finite_entries_do_not_hang_or_panic() {
     let _ = p.roots();
     let p = Poly::new(&[1.0, 1e200, 1.0, 1e200]).unwrap();
     let _ = p.roots();
+    // quadratics at the ends of the range: finite roots, product c and sum −b
+    for (b, c) in [
+        (f64::MAX, 1.0),
+        (1.0, f64::MAX),
+        (-f64::MAX, -f64::MAX),
+        (5e-324, 5e-324),
+    ] {
+        let r = Poly::new(&[1.0, b, c]).unwrap().roots().unwrap();
+        assert!(
+            r.iter().all(|z| z.re.is_finite() && z.im.is_finite()),
+            "{b} {c}: {r:?}"
+        );
+    }
+    let r = Poly::new(&[1.0, f64::MAX, 1.0]).unwrap().roots().unwrap();
+    let (small, large) = if r[0].norm() < r[1].norm() {
+        (r[0], r[1])
+    } else {
+        (r[1], r[0])
+    };
+    assert_eq!(large.re, -f64::MAX);
+    assert_eq!(small.re, 1.0 / -f64::MAX); // subnormal, from the product of the roots
+    // a matrix with an entry at f64::MAX still has eigenvalues
+    let s = ss(
+        dmatrix![-f64::MAX, 1.0; 1.0, -1.0],
+        dmatrix![1.0; 0.0],
+        dmatrix![1.0, 0.0],
+        dmatrix![0.0],
+    )
+    .unwrap();
+    let p = s.poles().unwrap();
+    assert!(p.iter().all(|z| z.re.is_finite()), "{p:?}");
 }
