@@ -429,6 +429,10 @@ fn exercise_tf(g: &TransferFunction, other: &TransferFunction) {
         Ok(p) => {
             assert!(finite);
             assert_eq!(p.len(), g.den().degree());
+            assert!(
+                p.iter().all(|z| z.re.is_finite() && z.im.is_finite()),
+                "{p:?}"
+            );
         }
         Err(e) => assert!(
             matches!(
@@ -442,7 +446,13 @@ fn exercise_tf(g: &TransferFunction, other: &TransferFunction) {
         ),
     }
     match g.zeros() {
-        Ok(z) => assert_eq!(z.len(), g.num().degree()),
+        Ok(z) => {
+            assert_eq!(z.len(), g.num().degree());
+            assert!(
+                z.iter().all(|z| z.re.is_finite() && z.im.is_finite()),
+                "{z:?}"
+            );
+        }
         Err(e) => assert!(
             matches!(
                 e,
@@ -501,8 +511,15 @@ fn exercise_tf(g: &TransferFunction, other: &TransferFunction) {
 }
 
 fn exercise_ss(s: &StateSpace, other: &StateSpace) {
-    if let Err(e) = s.poles() {
-        assert!(matches!(e, Error::NotConverged { .. }), "{e:?}");
+    match s.poles() {
+        Ok(p) => {
+            assert_eq!(p.len(), s.n_states());
+            assert!(
+                p.iter().all(|z| z.re.is_finite() && z.im.is_finite()),
+                "{p:?}"
+            );
+        }
+        Err(e) => assert!(matches!(e, Error::NotConverged { .. }), "{e:?}"),
     }
     let _ = s.is_stable();
     let _ = s.damp();
