@@ -16,6 +16,7 @@
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //!
 //! ## A taste
 //! ```
@@ -35,6 +36,7 @@
 
 pub mod analysis;
 pub mod error;
+pub mod linearize;
 pub mod poly;
 pub mod sim;
 pub mod ss;
@@ -49,6 +51,10 @@ pub use tf::{FeedbackSign, TransferFunction};
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::error::Error;
+    pub use crate::linearize::{
+        Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
+        linearize_trajectory,
+    };
     pub use crate::poly::Poly;
     pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
