@@ -186,10 +186,10 @@ fn check_steps_against_fd<D: Dynamics, I: Input>(
         // the f64 step reproduces the simulator's next state
         let mut next = vec![0.0; n];
         rk4_step(model, t, hh, &x, &ua, &um, &ub, &mut next).unwrap();
-        for i in 0..n {
+        for (i, got) in next.iter().enumerate() {
             let want = tl.nominal_state(i)[k + 1];
             assert!(
-                (next[i] - want).abs() <= 1e-14 * (1.0 + want.abs()),
+                (got - want).abs() <= 1e-14 * (1.0 + want.abs()),
                 "step {k} state {i}"
             );
         }
