@@ -191,43 +191,12 @@ pub fn equilibrium_with<D: Dynamics + ?Sized>(
             });
         }
         iterations += 1;
-        let jac = ad_jacobians(model, t, &x, &u)?;
-        let mut j = DMatrix::zeros(n, n);
-        for (k, uk) in unknowns.iter().enumerate() {
-            let col = match *uk {
-                Unknown::State(i) => jac.a.column(i).clone_owned(),
-                Unknown::Input(i) => jac.b.column(i).clone_owned(),
-            };
-            j.set_column(k, &col);
-        }
-        let svd = j.clone().svd(true, true);
-        let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
-        let threshold = smax * (n as f64) * f64::EPSILON * 16.0;
-        if n > 0 && smin.partial_cmp(&threshold) != Some(std::cmp::Ordering::Greater) {
-            return Err(Error::Singular {
-                what: format!(
-                    "Jacobian of f with respect to the unknowns {unknowns:?} at iteration \
-                     {iterations} (x = {x:?}, u = {u:?}; singular values from {smax:e} down to \
-                     {smin:e})"
-                ),
-            });
-        }
-        let rhs = DVector::from_iterator(n, f.iter().map(|v| -v));
-        let dz = svd.solve(&rhs, 0.0).map_err(|e| Error::Singular {
-            what: format!("Newton step of the equilibrium search: {e}"),
-        })?;
+        let dz = newton_step(model, t, &x, &u, &f, unknowns, iterations)?;
         // damped step: halve until the 2-norm of f decreases (Armijo with c = 1e-4)
         let r2 = norm2(&f);
         let mut alpha = 1.0;
         loop {
-            xt.copy_from_slice(&x);
-            ut.copy_from_slice(&u);
-            for (k, uk) in unknowns.iter().enumerate() {
-                match *uk {
-                    Unknown::State(i) => xt[i] = x[i] + alpha * dz[k],
-                    Unknown::Input(i) => ut[i] = u[i] + alpha * dz[k],
-                }
-            }
+            apply(unknowns, &x, &u, &dz, alpha, &mut xt, &mut ut);
             residual(model, t, &xt, &ut, &mut ft);
             let rt = norm2(&ft);
             if rt.is_finite() && rt <= (1.0 - 1e-4 * alpha) * r2 {
@@ -247,6 +216,25 @@ pub fn equilibrium_with<D: Dynamics + ?Sized>(
         std::mem::swap(&mut f, &mut ft);
         r_inf = norm_inf(&f);
     }
+    // polish: full Newton steps while they still reduce the residual (at most two), so the
+    // result is good to rounding and not just to the tolerance
+    for _ in 0..2 {
+        if r_inf == 0.0 {
+            break;
+        }
+        let Ok(dz) = newton_step(model, t, &x, &u, &f, unknowns, iterations) else {
+            break;
+        };
+        apply(unknowns, &x, &u, &dz, 1.0, &mut xt, &mut ut);
+        residual(model, t, &xt, &ut, &mut ft);
+        if norm2(&ft).partial_cmp(&norm2(&f)) != Some(std::cmp::Ordering::Less) {
+            break;
+        }
+        std::mem::swap(&mut x, &mut xt);
+        std::mem::swap(&mut u, &mut ut);
+        std::mem::swap(&mut f, &mut ft);
+        r_inf = norm_inf(&f);
+    }
     let linearization = linearize_at(model, t, &x, &u)?;
     Ok(Equilibrium {
         state: x,
@@ -255,4 +243,64 @@ pub fn equilibrium_with<D: Dynamics + ?Sized>(
         residual: r_inf,
         linearization,
     })
+}
+
+/// `(xt, ut) = (x, u) + alpha dz` on the unknowns.
+fn apply(
+    unknowns: &[Unknown],
+    x: &[f64],
+    u: &[f64],
+    dz: &[f64],
+    alpha: f64,
+    xt: &mut [f64],
+    ut: &mut [f64],
+) {
+    xt.copy_from_slice(x);
+    ut.copy_from_slice(u);
+    for (k, uk) in unknowns.iter().enumerate() {
+        match *uk {
+            Unknown::State(i) => xt[i] = x[i] + alpha * dz[k],
+            Unknown::Input(i) => ut[i] = u[i] + alpha * dz[k],
+        }
+    }
+}
+
+/// The Newton correction `dz = −J⁻¹ f` with `J` the exact Jacobian of `f` with respect to the
+/// unknowns; `Singular` when `J` is numerically singular.
+fn newton_step<D: Dynamics + ?Sized>(
+    model: &D,
+    t: f64,
+    x: &[f64],
+    u: &[f64],
+    f: &[f64],
+    unknowns: &[Unknown],
+    iterations: usize,
+) -> Result<Vec<f64>> {
+    let n = x.len();
+    let jac = ad_jacobians(model, t, x, u)?;
+    let mut j = DMatrix::zeros(n, n);
+    for (k, uk) in unknowns.iter().enumerate() {
+        let col = match *uk {
+            Unknown::State(i) => jac.a.column(i).clone_owned(),
+            Unknown::Input(i) => jac.b.column(i).clone_owned(),
+        };
+        j.set_column(k, &col);
+    }
+    let svd = j.svd(true, true);
+    let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
+    let threshold = smax * (n as f64) * f64::EPSILON * 16.0;
+    if n > 0 && smin.partial_cmp(&threshold) != Some(std::cmp::Ordering::Greater) {
+        return Err(Error::Singular {
+            what: format!(
+                "Jacobian of f with respect to the unknowns {unknowns:?} at iteration \
+                 {iterations} (x = {x:?}, u = {u:?}; singular values from {smax:e} down to \
+                 {smin:e})"
+            ),
+        });
+    }
+    let rhs = DVector::from_iterator(n, f.iter().map(|v| -v));
+    let dz = svd.solve(&rhs, 0.0).map_err(|e| Error::Singular {
+        what: format!("Newton step of the equilibrium search: {e}"),
+    })?;
+    Ok(dz.iter().copied().collect())
 }
