@@ -1,0 +1,231 @@
+//! Bad input to the linearisation functions: each a clear `Err` naming the culprit, never a
+//! panic.
+mod linearize_models;
+
+use dynsys::Error;
+use dynsys::linearize::{
+    Ltv, check_jacobians, compare_linear, linearize, linearize_at, linearize_numeric,
+    linearize_trajectory, rk4_step, taylor,
+};
+use dynsys::prelude::*;
+use dynsys::sim::Zero;
+use linearize_models::*;
+use nalgebra::{DMatrix, dmatrix};
+use num_dual::DualNum;
+
+#[test]
+fn wrong_lengths_of_the_operating_point() {
+    let ball = Maglev::lab();
+    let e = linearize(&ball, &[0.01, 0.0], &[0.0]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::DimensionMismatch {
+                expected: (3, 1),
+                found: (2, 1),
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("x0"), "{e}");
+    let e = linearize(&ball, &[0.01, 0.0, 0.07], &[]).unwrap_err();
+    assert!(matches!(
+        e,
+        Error::DimensionMismatch {
+            expected: (1, 1),
+            found: (0, 1),
+            ..
+        }
+    ));
+    assert!(e.to_string().contains("u0"), "{e}");
+    assert!(check_jacobians(&ball, &[0.01], &[0.0]).is_err());
+}
+
+#[test]
+fn non_finite_points() {
+    let p = Pendulum::chapter();
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let e = linearize(&p, &[0.0, bad], &[0.0]).unwrap_err();
+        assert!(matches!(e, Error::NonFinite { index: 1, .. }), "{e}");
+        let e = linearize(&p, &[0.0, 0.0], &[bad]).unwrap_err();
+        assert!(matches!(e, Error::NonFinite { index: 0, .. }), "{e}");
+        assert!(linearize_at(&p, bad, &[0.0, 0.0], &[0.0]).is_err());
+        let f = |x: &[f64], _u: &[f64], dx: &mut [f64]| dx[0] = x[0];
+        assert!(matches!(
+            linearize_numeric(f, &[bad], &[]),
+            Err(Error::NonFinite { .. })
+        ));
+        assert!(taylor(|x| x.sin(), bad).is_err());
+    }
+}
+
+#[test]
+fn non_finite_f_at_the_point() {
+    // 1/x at x = 0: f itself is infinite
+    let e = linearize(&Reciprocal, &[0.0], &[]).unwrap_err();
+    assert!(matches!(e, Error::NonFinite { .. }), "{e}");
+    assert!(e.to_string().contains("f(t, x0, u0)"), "{e}");
+    let f = |x: &[f64], _u: &[f64], dx: &mut [f64]| dx[0] = 1.0 / x[0];
+    assert!(matches!(
+        linearize_numeric(f, &[0.0], &[]),
+        Err(Error::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn non_finite_jacobian_at_the_kink_names_the_entry() {
+    // |x1| written as sqrt(x1²): the derivative is 0/0 at x1 = 0
+    let e = linearize(&SaturationSqrt { k: 2.0 }, &[0.0, 0.0], &[]).unwrap_err();
+    match &e {
+        Error::NonFinite { what, index, value } => {
+            assert!(
+                what.contains("A*") && what.contains("row 1, column 0"),
+                "{what}"
+            );
+            assert_eq!(*index, 2);
+            assert!(value.is_nan());
+        }
+        other => panic!("expected NonFinite, got {other}"),
+    }
+    // a step away from the kink it is fine
+    assert!(linearize(&SaturationSqrt { k: 2.0 }, &[1e-3, 0.0], &[]).is_ok());
+    // sqrt at 0 in a Taylor expansion: the derivative is infinite
+    let e = taylor(|x| x.sqrt(), 0.0).unwrap_err();
+    assert!(e.to_string().contains("c_1"), "{e}");
+}
+
+#[test]
+fn check_mode_flags_the_literal_saturation_at_its_kink() {
+    // (1 - e^{-K|x1|}) sgn x1 written with abs and signum: num-dual's abs and signum branch
+    // on the sign bit of the real part, and signum(±0) = 0. At x1 = +0.0 AD happens to give K;
+    // at x1 = -0.0 it gives a = 0 while the function's slope is K (4-S9). The check reports
+    // the mismatch at A[1, 0]. The branch-wise model gives K at both zeros.
+    let k = 2.0;
+    let plus = check_jacobians(&SaturationLiteral { k }, &[0.0, 0.0], &[]).unwrap();
+    assert_eq!(plus.exact.a()[(1, 0)], k);
+    let lit = check_jacobians(&SaturationLiteral { k }, &[-0.0, 0.0], &[]).unwrap();
+    let w = lit.worst.unwrap();
+    assert_eq!((w.matrix, w.row, w.col), ('A', 1, 0));
+    assert_eq!(w.exact, 0.0);
+    assert!((w.numeric - k).abs() < 1e-4, "{}", w.numeric);
+    assert!(!lit.agrees(1e-3));
+    let neg0 = linearize(&Saturation { k }, &[-0.0, 0.0], &[]).unwrap();
+    assert_eq!(neg0.a()[(1, 0)], k);
+    let good = check_jacobians(&Saturation { k }, &[0.0, 0.0], &[]).unwrap();
+    assert_eq!(good.exact.a()[(1, 0)], k);
+    // the central difference straddles the kink: off by about K² h / 2
+    assert!(good.agrees(1e-4) && !good.agrees(1e-8));
+    // away from the kink both forms agree with the differences
+    let away = check_jacobians(&SaturationLiteral { k }, &[0.4, 0.0], &[]).unwrap();
+    assert!(away.agrees(1e-9));
+}
+
+#[test]
+fn bad_time_varying_models() {
+    let a = vec![dmatrix![0.0]; 2];
+    let b = vec![dmatrix![1.0]; 2];
+    let c = vec![dmatrix![1.0]; 2];
+    let d = vec![dmatrix![0.0]; 2];
+    assert!(matches!(
+        Ltv::new(vec![], vec![], vec![], vec![], vec![]),
+        Err(Error::Empty { .. })
+    ));
+    assert!(matches!(
+        Ltv::new(vec![0.0, 0.0], a.clone(), b.clone(), c.clone(), d.clone()),
+        Err(Error::Invalid { .. })
+    ));
+    assert!(matches!(
+        Ltv::new(
+            vec![0.0, f64::NAN],
+            a.clone(),
+            b.clone(),
+            c.clone(),
+            d.clone()
+        ),
+        Err(Error::NonFinite { .. })
+    ));
+    assert!(matches!(
+        Ltv::new(vec![0.0], a.clone(), b.clone(), c.clone(), d.clone()),
+        Err(Error::DimensionMismatch { .. })
+    ));
+    let wrong = vec![dmatrix![0.0], dmatrix![0.0, 1.0; 2.0, 3.0]];
+    let e = Ltv::new(vec![0.0, 1.0], wrong, b.clone(), c.clone(), d.clone()).unwrap_err();
+    assert!(e.to_string().contains("sample 1"), "{e}");
+    let nan = vec![dmatrix![0.0], dmatrix![f64::NAN]];
+    assert!(matches!(
+        Ltv::new(vec![0.0, 1.0], nan, b.clone(), c.clone(), d.clone()),
+        Err(Error::NonFinite { .. })
+    ));
+    let ltv = Ltv::new(vec![0.0, 1.0], a, b, c, d).unwrap();
+    assert!(matches!(ltv.at(1.5), Err(Error::InvalidParameter { .. })));
+    assert!(matches!(
+        ltv.at(f64::NAN),
+        Err(Error::InvalidParameter { .. })
+    ));
+    assert!(matches!(ltv.sample(2), Err(Error::IndexOutOfRange { .. })));
+    let sim = Rk4::new(0.1).unwrap();
+    assert!(ltv.simulate(&sim, &|_t: f64| 0.0, &[0.0], 2.0).is_err());
+    assert!(
+        ltv.simulate(&sim, &|_t: f64| 0.0, &[0.0, 1.0], 1.0)
+            .is_err()
+    );
+}
+
+#[test]
+fn bad_trajectory_requests() {
+    let sim = Rk4::new(0.01).unwrap();
+    // wrong initial-state length, wrong input width, negative end time
+    assert!(linearize_trajectory(&Ex493, &sim, &|_t: f64| 0.0, &[1.0], 1.0).is_err());
+    assert!(linearize_trajectory(&Ex493, &sim, &Zero(2), &[1.0, 1.0], 1.0).is_err());
+    assert!(linearize_trajectory(&Ex493, &sim, &|_t: f64| 0.0, &[1.0, 1.0], -1.0).is_err());
+    // a nominal input that is not finite
+    let e = linearize_trajectory(
+        &Ex493,
+        &sim,
+        &|t: f64| if t > 0.5 { f64::NAN } else { 0.0 },
+        &[1.0, 1.0],
+        1.0,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, Error::NonFinite { .. } | Error::Diverged { .. }),
+        "{e}"
+    );
+    // Example 4-9-3 started at x2 = 0: 1/x2² is infinite at once
+    let e = linearize_trajectory(&Ex493, &sim, &|_t: f64| 0.0, &[1.0, 0.0], 1.0).unwrap_err();
+    assert!(
+        matches!(e, Error::Diverged { .. } | Error::NonFinite { .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn bad_step_and_comparison_arguments() {
+    let mut out = [0.0; 2];
+    let e = rk4_step(&Ex493, 0.0, 0.1, &[1.0], &[0.0], &[0.0], &[0.0], &mut out).unwrap_err();
+    assert!(matches!(e, Error::DimensionMismatch { .. }));
+    let e = rk4_step(&Ex493, 0.0, 0.1, &[1.0, 1.0], &[0.0], &[], &[0.0], &mut out).unwrap_err();
+    assert!(e.to_string().contains("u_mid"), "{e}");
+    let p = Pendulum::chapter();
+    let sim = Rk4::new(0.01).unwrap();
+    assert!(compare_linear(&p, &sim, &[0.0, 0.0], &[0.0], &[0.1], &Zero(1), 1.0).is_err());
+    assert!(compare_linear(&p, &sim, &[0.0, 0.0], &[0.0], &[0.1, 0.0], &Zero(2), 1.0).is_err());
+    assert!(
+        compare_linear(
+            &p,
+            &sim,
+            &[0.0, 0.0],
+            &[0.0],
+            &[f64::NAN, 0.0],
+            &Zero(1),
+            1.0
+        )
+        .is_err()
+    );
+    assert!(compare_linear(&p, &sim, &[0.0], &[0.0], &[0.1, 0.0], &Zero(1), 1.0).is_err());
+    let lin = linearize(&p, &[0.0, 0.0], &[0.0]).unwrap();
+    assert!(lin.predict_derivative(&[0.0], &[0.0]).is_err());
+    assert!(lin.predict_derivative(&[0.0, 0.0], &[]).is_err());
+    let _ = DMatrix::<f64>::zeros(1, 1);
+}
