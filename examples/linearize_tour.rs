@@ -1,0 +1,319 @@
+//! Linearisation tour: the chapter's Jacobians (4-S7, 4-230, 4-256, 4-275, 4-285) computed by
+//! automatic differentiation next to their closed forms, the maglev equilibrium found by
+//! Newton, Taylor terms of sin, and the pendulum's linear-versus-nonlinear deviation for a few
+//! amplitudes, drawn into SVG files.
+mod common;
+
+use dynsys::linearize::{
+    Unknown, check_jacobians, compare_linear, equilibrium, linearize, linearize_trajectory, taylor,
+};
+use dynsys::prelude::*;
+use dynsys::sim::Zero;
+use num_dual::DualNum;
+
+/// Saturation (4-S1 … 4-S4): x1' = x2, x2' = (1 − e^{−K|x1|}) sgn x1, branch-wise on sgn x1.
+struct Saturation {
+    k: f64,
+}
+impl Dynamics for Saturation {
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn n_inputs(&self) -> usize {
+        0
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+        dx[0] = x[1];
+        dx[1] = if x[0].re() >= 0.0 {
+            -(-(x[0] * self.k)).exp_m1()
+        } else {
+            (x[0] * self.k).exp_m1()
+        };
+    }
+}
+
+/// (4-230), (4-231): x1' = x1 + x2², x2' = x1 + r.
+struct Example4230;
+impl Dynamics for Example4230 {
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
+        dx[0] = x[0] + x[1] * x[1];
+        dx[1] = x[0] + u[0];
+    }
+}
+
+/// Pendulum (4-253): x1' = x2, x2' = −(g/l) sin x1.
+struct Pendulum {
+    g_over_l: f64,
+}
+impl Dynamics for Pendulum {
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn n_inputs(&self) -> usize {
+        0
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+        dx[0] = x[1];
+        dx[1] = -(x[0].sin() * self.g_over_l);
+    }
+}
+
+/// Example 4-9-3: x1' = −1/x2² (4-266), x2' = u x1 (4-267).
+struct Ex493;
+impl Dynamics for Ex493 {
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
+        dx[0] = -(x[1] * x[1]).recip();
+        dx[1] = u[0] * x[0];
+    }
+}
+
+/// Maglev ball (4-278 … 4-280): states (y, y', i), input e.
+struct Maglev {
+    m: f64,
+    g: f64,
+    r: f64,
+    l: f64,
+}
+impl Dynamics for Maglev {
+    fn n_states(&self) -> usize {
+        3
+    }
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
+        dx[0] = x[1];
+        dx[1] = T::from(self.g) - x[2] * x[2] / (x[0] * self.m);
+        dx[2] = (u[0] - x[2] * self.r) / self.l;
+    }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let fast = common::fast();
+    let dir = common::out_dir("linearize_tour");
+
+    println!("== Saturation (4-S7, 4-S8): a = K e^(-K |x01|)");
+    let k = 2.0;
+    let sat = Saturation { k };
+    for x01 in [0.0, 0.25, 1.0, 3.0, 10.0] {
+        let a = linearize(&sat, &[x01, 0.0], &[])?.a()[(1, 0)];
+        let want = k * (-k * x01).exp();
+        println!(
+            "  x01 = {x01:>5}: AD a = {a:<24e} closed form {want:<24e} rel. error {:.1e}",
+            rel(a, want)
+        );
+    }
+
+    println!("\n== Example system (4-230, 4-231) at x0 = (1, 2), r0 = 0");
+    let lin = linearize(&Example4230, &[1.0, 2.0], &[0.0])?;
+    println!("  A* (AD) = {}", fmt_matrix(lin.a()));
+    println!("  A* closed form [[1, 2 x02], [1, 0]] = [[1, 4], [1, 0]]");
+    println!(
+        "  B* (AD) = {}   closed form [[0], [1]]",
+        fmt_matrix(lin.b())
+    );
+    println!(
+        "  drift f(x0, r0) = {:?} (not an equilibrium: the state leaves x0 at this rate)",
+        lin.drift()
+    );
+
+    println!("\n== Pendulum (4-256, 4-257), g/l = 9.81");
+    let pend = Pendulum { g_over_l: 9.81 };
+    for (name, th) in [("theta = 0 ", 0.0), ("theta = pi", std::f64::consts::PI)] {
+        let lin = linearize(&pend, &[th, 0.0], &[])?;
+        let poles = lin.state_space().poles()?;
+        println!(
+            "  {name}: A* = {}  a = {:+.15} (closed form -(g/l) cos theta = {:+.15}), poles {}",
+            fmt_matrix(lin.a()),
+            lin.a()[(1, 0)],
+            -9.81 * th.cos(),
+            poles
+                .iter()
+                .map(|p| format!("{:.4}{:+.4}j", p.re, p.im))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+
+    println!("\n== Example 4-9-3 along its RK4 trajectory (4-270, 4-271, 4-275)");
+    let sim = Rk4::new(0.01)?;
+    let tl = linearize_trajectory(&Ex493, &sim, &|_t: f64| 0.0, &[1.0, 1.0], 1.0)?;
+    let (mut ex, mut eb, mut ea) = (0.0f64, 0.0f64, 0.0f64);
+    for (kk, &t) in tl.times().iter().enumerate() {
+        ex = ex.max((tl.nominal_state(0)[kk] - (1.0 - t)).abs());
+        let a = &tl.ltv().a_samples()[kk];
+        ea = ea.max((a[(0, 1)] - 2.0).abs() + a[(1, 0)].abs());
+        eb = eb.max((tl.ltv().b_samples()[kk][(1, 0)] - (1.0 - t)).abs());
+    }
+    for kk in [0, 25, 50, 100] {
+        let t = tl.times()[kk];
+        println!(
+            "  t = {t:.2}: x01 = {:.15} (1 - t = {:.15}), A* = {}, B* = {}",
+            tl.nominal_state(0)[kk],
+            1.0 - t,
+            fmt_matrix(&tl.ltv().a_samples()[kk]),
+            fmt_matrix(&tl.ltv().b_samples()[kk])
+        );
+    }
+    println!(
+        "  over all {} grid points: max |x01 - (1 - t)| = {ex:.1e}, max |A* - [[0,2],[0,0]]| = {ea:.1e}, max |B*_2 - (1 - t)| = {eb:.1e}",
+        tl.times().len()
+    );
+    println!(
+        "  RK4-step Jacobian at t = 0: dx1/dx0 = {}, dx1/du0 = {}",
+        fmt_matrix(&tl.step_a()[0]),
+        fmt_matrix(&tl.step_b()[0])
+    );
+
+    println!("\n== Maglev ball (4-284 … 4-286): M = 0.05 kg, R = 10 ohm, L = 0.5 H, x01 = 0.01 m");
+    let ball = Maglev {
+        m: 0.05,
+        g: 9.80665,
+        r: 10.0,
+        l: 0.5,
+    };
+    let x01 = 0.01;
+    let free = [Unknown::State(1), Unknown::State(2), Unknown::Input(0)];
+    let eq = equilibrium(&ball, &[x01, 0.0, 1.0], &[0.0], &free)?;
+    let i0 = (ball.m * ball.g * x01).sqrt();
+    println!(
+        "  Newton ({} iterations): i0 = {:.15} A, closed form sqrt(M g x01) = {i0:.15} A; e0 = {:.15} V (R i0 = {:.15})",
+        eq.iterations,
+        eq.state[2],
+        eq.input[0],
+        ball.r * i0
+    );
+    let a = eq.linearization.a();
+    println!("  A* (AD) = {}", fmt_matrix(a));
+    println!(
+        "  closed form: g/x01 = {:.12}, -2 sqrt(g/(M x01)) = {:.12}, -R/L = {}",
+        ball.g / x01,
+        -2.0 * (ball.g / (ball.m * x01)).sqrt(),
+        -ball.r / ball.l
+    );
+    println!(
+        "  B* (AD) = {}   closed form 1/L = {}",
+        fmt_matrix(eq.linearization.b()),
+        1.0 / ball.l
+    );
+    let poles = eq.linearization.state_space().poles()?;
+    let unstable = poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+    println!(
+        "  unstable pole {unstable:.12} (closed form +sqrt(g/x01) = {:.12})",
+        (ball.g / x01).sqrt()
+    );
+    let check = check_jacobians(&ball, &eq.state, &eq.input)?;
+    if let Some(w) = check.worst {
+        println!(
+            "  check mode: worst AD-vs-central-difference entry {}[{}, {}]: {:e} vs {:e} (scaled error {:.1e})",
+            w.matrix,
+            w.row,
+            w.col,
+            w.exact,
+            w.numeric,
+            w.scaled_error()
+        );
+    }
+
+    println!("\n== Taylor terms of sin about 0 (4-226 … 4-228): stopping after two terms");
+    let t = taylor(|x| x.sin(), 0.0)?;
+    println!("  c = {:?}", t.coefficients());
+    for x in [0.05, 0.1, 0.3, 0.6] {
+        println!(
+            "  x = {x:<4}: sin x - (c0 + c1 x) = {:+.3e}, next terms c2 x^2 + c3 x^3 = {:+.3e}",
+            x.sin() - t.linear(x),
+            t.remainder_estimate(x)
+        );
+    }
+
+    println!("\n== Pendulum: linear (theta = 0) versus nonlinear from rest at theta0, one period");
+    let omega = 9.81f64.sqrt();
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let h = if fast { 1e-2 } else { 1e-3 };
+    let sim = Rk4::new(h)?;
+    let amps: &[f64] = if fast {
+        &[0.1, 0.5, 1.0]
+    } else {
+        &[0.05, 0.1, 0.2, 0.5, 1.0, 2.0]
+    };
+    let mut curves = Vec::new();
+    let mut big = None;
+    for &a0 in amps {
+        let c = compare_linear(&pend, &sim, &[0.0, 0.0], &[], &[a0, 0.0], &Zero(0), period)?;
+        println!(
+            "  theta0 = {a0:<4} rad: max |theta_lin - theta_nl| = {:.3e} rad = {:6.3} % of theta0 (period formula 0.3009 theta0^2 = {:6.3} %); 1 % (any state) valid until t = {}",
+            c.max_deviation(0),
+            100.0 * c.relative_deviation(0),
+            100.0 * 0.3009 * a0 * a0,
+            c.valid_until(0.01)
+                .map_or("end".to_string(), |t| format!("{t:.3} s"))
+        );
+        let dev: Vec<f64> = c.deviation(0).iter().map(|d| d / a0).collect();
+        curves.push((a0, c.times().to_vec(), dev));
+        if (a0 - 1.0).abs() < 1e-12 {
+            big = Some(c);
+        }
+    }
+    let series: Vec<common::Series> = curves
+        .iter()
+        .map(|(a0, t, d)| common::Series::new(format!("theta0 = {a0} rad"), t, d))
+        .collect();
+    let p1 = common::plot(
+        &dir,
+        "pendulum_linear_deviation.svg",
+        "Pendulum: (theta_lin - theta_nl) / theta0 over one linear period",
+        "time t (s)",
+        "relative deviation (1)",
+        &series,
+    )?;
+    println!("wrote {}", p1.display());
+    if let Some(c) = big {
+        let s = [
+            common::Series::new("nonlinear (4-252)", c.times(), c.nonlinear_state(0)),
+            common::Series::new("linearised at 0 (4-256)", c.times(), c.linear_state(0)),
+        ];
+        let p2 = common::plot(
+            &dir,
+            "pendulum_1rad.svg",
+            "Pendulum from rest at 1 rad: nonlinear vs linear",
+            "time t (s)",
+            "angle theta (rad)",
+            &s,
+        )?;
+        println!("wrote {}", p2.display());
+    }
+    println!("output folder: {}", dir.display());
+    Ok(())
+}
+
+fn fmt_matrix(m: &DMatrix<f64>) -> String {
+    let rows: Vec<String> = (0..m.nrows())
+        .map(|i| {
+            let r: Vec<String> = (0..m.ncols())
+                .map(|j| format!("{:.6}", m[(i, j)]))
+                .collect();
+            format!("[{}]", r.join(", "))
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
+}
