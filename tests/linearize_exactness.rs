@@ -266,3 +266,42 @@ fn fd_figures() {
         assert!(*e < 1e-6, "{name}: {e:e}");
     }
 }
+
+/// The pendulum with the bob's horizontal position y = l sin θ as its output.
+struct PendulumBob {
+    g: f64,
+    l: f64,
+}
+
+impl Dynamics for PendulumBob {
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn n_inputs(&self) -> usize {
+        0
+    }
+    fn n_outputs(&self) -> usize {
+        1
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+        dx[0] = x[1];
+        dx[1] = -(x[0].sin() * (self.g / self.l));
+    }
+    fn outputs<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], y: &mut [T]) {
+        y[0] = x[0].sin() * self.l;
+    }
+}
+
+#[test]
+fn output_jacobians_come_from_the_models_outputs() {
+    // C* = [l cos θ0, 0], D* has no columns, y0 = l sin θ0
+    let m = PendulumBob { g: 9.81, l: 0.7 };
+    for th in [0.0, 0.4, 2.0] {
+        let lin = linearize(&m, &[th, 0.1], &[]).unwrap();
+        assert_eq!((lin.c().nrows(), lin.c().ncols()), (1, 2));
+        assert!((lin.c()[(0, 0)] - 0.7 * f64::cos(th)).abs() < 1e-15);
+        assert_eq!(lin.c()[(0, 1)], 0.0);
+        assert_eq!(lin.d().shape(), (1, 0));
+        assert_eq!(lin.operating_output(), &[0.7 * f64::sin(th)]);
+    }
+}
