@@ -205,3 +205,18 @@ fn error_of_stopping_at_two_terms() {
     assert_eq!(t.eval(0.9, 0), t.value());
     assert_eq!(t.eval(0.9, 1), t.linear(0.9));
 }
+
+#[test]
+fn first_order_prediction_4_232_misses_exactly_the_square_term() {
+    // f1 = x1 + x2² is quadratic in x2: f(x0 + Δ) − [f(x0) + A* Δx + B* Δr] = (Δx2², 0)
+    let (x0, r0) = ([1.5, -0.5], [2.0]);
+    let lin = linearize(&Example4230, &x0, &r0).unwrap();
+    for (d1, d2, dr) in [(0.1, 0.2, -0.3), (-1.0, 0.5, 0.0), (0.0, -2.0, 4.0)] {
+        let x = [x0[0] + d1, x0[1] + d2];
+        let r = [r0[0] + dr];
+        let p = lin.predict_derivative(&x, &r).unwrap();
+        let f = [x[0] + x[1] * x[1], x[0] + r[0]];
+        assert!((f[0] - p[0] - d2 * d2).abs() < 1e-14, "{f:?} {p:?}");
+        assert!((f[1] - p[1]).abs() < 1e-14);
+    }
+}

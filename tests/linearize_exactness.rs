@@ -305,3 +305,22 @@ fn output_jacobians_come_from_the_models_outputs() {
         assert_eq!(lin.operating_output(), &[0.7 * f64::sin(th)]);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    #[test]
+    fn any_state_space_is_its_own_linearisation(
+        entries in proptest::collection::vec(-5.0..5.0f64, 9 + 6 + 6 + 4),
+        x in proptest::collection::vec(-10.0..10.0f64, 3),
+        u in proptest::collection::vec(-10.0..10.0f64, 2),
+    ) {
+        let a = DMatrix::from_row_slice(3, 3, &entries[0..9]);
+        let b = DMatrix::from_row_slice(3, 2, &entries[9..15]);
+        let c = DMatrix::from_row_slice(2, 3, &entries[15..21]);
+        let d = DMatrix::from_row_slice(2, 2, &entries[21..25]);
+        let sys = StateSpace::new(a, b, c, d).unwrap();
+        let lin = linearize(&sys, &x, &u).unwrap();
+        prop_assert_eq!(lin.state_space(), &sys);
+    }
+}
