@@ -16,6 +16,7 @@
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //! | example nonlinear systems (4-230), Example 4-9-3 (4-266 … 4-275) | [`models::nonlinear_examples`] |
 //! | saturation nonlinearity (4-S1 … 4-S9) | [`models::saturation`] |
 //! | pendulum, Examples 4-9-1, 4-9-2 (4-241 … 4-265) | [`models::pendulum`] |
@@ -40,6 +41,7 @@
 
 pub mod analysis;
 pub mod error;
+pub mod linearize;
 pub mod models;
 pub mod poly;
 pub mod sim;
@@ -55,6 +57,10 @@ pub use tf::{FeedbackSign, TransferFunction};
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::error::Error;
+    pub use crate::linearize::{
+        Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
+        linearize_trajectory,
+    };
     pub use crate::poly::Poly;
     pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
