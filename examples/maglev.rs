@@ -4,6 +4,7 @@
 //! Run with `cargo run --release --example maglev`; `DYNSYS_FAST=1` for a short run.
 mod common;
 
+use dynsys::linearize::{Unknown, equilibrium, linearize};
 use dynsys::models::maglev::Maglev;
 use dynsys::prelude::*;
 
@@ -25,6 +26,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eq.current, eq.voltage
     );
     println!("A* (4-285) = {}B* (4-286) = {}", lin.a(), lin.b());
+    // the same by the crate's generic tools: Newton for (y', i, e) at the given y, then AD
+    let free = [Unknown::State(1), Unknown::State(2), Unknown::Input(0)];
+    let newton = equilibrium(&ball, &[x01, 0.0, 1.0], &[0.0], &free)?;
+    let ad = linearize(&ball, &eq.state, &[eq.voltage])?;
+    println!(
+        "Newton: i0 = {:.12} A, e0 = {:.12} V in {} iterations; max |A*_AD - A*_(4-285)| / max |A*| = {:.1e}",
+        newton.state[2],
+        newton.input[0],
+        newton.iterations,
+        (ad.a() - lin.a()).abs().max() / lin.a().abs().max()
+    );
     println!("open-loop poles: {:?}", lin.poles()?);
     println!(
         "unstable pole +sqrt(g/y0) = {lam:.4} 1/s: deviations grow e-fold every {:.2} ms",

@@ -4,6 +4,7 @@
 //! Run with `cargo run --release --example pendulum`; `DYNSYS_FAST=1` for a short run.
 mod common;
 
+use dynsys::linearize::linearize;
 use dynsys::models::pendulum::Pendulum;
 use dynsys::prelude::*;
 
@@ -25,6 +26,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         2.0 * std::f64::consts::PI / lin.poles()?[0].im.abs()
     );
     let inverted = p.linearized_at(std::f64::consts::PI)?;
+    let ad = linearize(&p, &[std::f64::consts::PI, 0.0], &[0.0])?;
+    println!(
+        "exact AD Jacobian at theta = pi vs the closed form: max difference / largest entry = {:.1e}",
+        (ad.a() - inverted.a()).abs().max() / inverted.a().abs().max()
+    );
     println!(
         "linearised at theta = pi (inverted): a = {:+.4} 1/s^2, poles {:?}",
         inverted.a()[(1, 0)],

@@ -5,6 +5,7 @@
 //! Run with `cargo run --release --example sun_tracker`; `DYNSYS_FAST=1` for a short run.
 mod common;
 
+use dynsys::linearize::linearize;
 use dynsys::models::sun_tracker::SunTracker;
 use dynsys::prelude::*;
 
@@ -32,6 +33,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         st.sensor_gain()
     );
     let lin = st.linearized()?;
+    let ad = linearize(&st, &[0.0, 0.0], &[0.0])?;
+    println!(
+        "exact AD Jacobian at alpha = 0 vs the closed form: max difference / largest entry = {:.1e}",
+        (ad.a() - lin.a()).abs().max() / lin.a().abs().max()
+    );
     println!("linearised loop at alpha = 0: A = {}", lin.a());
     for info in lin.damp()? {
         println!(
