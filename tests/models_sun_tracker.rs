@@ -298,3 +298,30 @@ fn small_errors_follow_the_linearisation() {
         assert!((rn.output(0)[k] - rl.output(0)[k]).abs() < 1e-6 * a0);
     }
 }
+
+#[test]
+fn block_diagram_of_fig_4_83_gives_the_linearised_loop() {
+    // Built stage by stage with the signs of (4-314) … (4-321) and compared with the closed
+    // form: sensor e_o = -k_s alpha; amplifier e_a = -K (e_o + e_t); motor with La neglected
+    // w/e_a = K_i / (R_a J s + R_a B + K_i K_b); tachometer e_t = K_t w; gear theta_o = w / (n s).
+    let p = SunTrackerParams::default();
+    let st = SunTracker::new(p).unwrap();
+    let ks = p.r_f * 4.0 * p.l * p.i / p.w;
+    let motor =
+        TransferFunction::new(&[p.k_i], &[p.r_a * p.j, p.r_a * p.b + p.k_i * p.k_b]).unwrap();
+    // w = -K M (e_o + K_t w): the tachometer enters the amplifier's sum with a plus sign
+    let amp_motor = TransferFunction::gain(-p.k).series(&motor);
+    let inner = amp_motor
+        .feedback_with_sign(&TransferFunction::gain(p.k_t), FeedbackSign::Positive)
+        .unwrap();
+    let gear = TransferFunction::new(&[1.0], &[p.n, 0.0]).unwrap();
+    let forward = TransferFunction::gain(-ks).series(&inner).series(&gear);
+    assert!(
+        forward.approx_eq(&st.forward_path().unwrap(), 1e-12),
+        "{forward}"
+    );
+    // alpha = theta_r - theta_o: unity negative feedback (4-309)
+    let closed = forward.feedback(&TransferFunction::gain(1.0)).unwrap();
+    let lin = st.linearized().unwrap().transfer_function(0, 0).unwrap();
+    assert!(closed.approx_eq(&lin, 1e-9), "{closed} vs {lin}");
+}
