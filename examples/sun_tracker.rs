@@ -68,9 +68,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "pointing error alpha (deg)",
         "current (mA)",
         &[
-            common::Series::new("i_a", &deg, &ia),
-            common::Series::new("i_b", &deg, &ib),
-            common::Series::new("i_a - i_b", &deg, &diff),
+            // the difference first, so the cell currents stay visible where they coincide
+            common::Series::new("i_a - i_b (to the op-amp)", &deg, &diff),
+            common::Series::new("i_a (cell A)", &deg, &ia),
+            common::Series::new("i_b (cell B)", &deg, &ib),
         ],
     )?;
     println!("wrote {}", path.display());
