@@ -243,7 +243,12 @@ fn bad_parameters_are_rejected() {
     // odd inputs propagate instead of panicking
     let dx = f(&st, 0.0, &[0.0, f64::NAN], &[0.0]);
     assert!(dx[0].is_nan() && dx[1].is_nan());
-    let _ = f(&st, 0.0, &[f64::NAN, 0.0], &[f64::INFINITY]);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let (ia, ib) = st.cell_currents(bad);
+        assert!(ia.is_nan() && ib.is_nan(), "alpha = {bad}: ({ia}, {ib})");
+        let dx = f(&st, 0.0, &[0.0, 0.0], &[bad]);
+        assert!(dx[1].is_nan());
+    }
 }
 
 #[test]

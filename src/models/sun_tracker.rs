@@ -232,10 +232,16 @@ impl SunTracker {
 
     /// The currents `(i_a, i_b)` \[A\] of the two cells for the error `alpha` \[rad\], from the
     /// lit widths of the geometry of Fig. 4-81 (the chapter's four regions, see the module
-    /// docs). Generic, so the slope can be differentiated exactly inside each region.
+    /// docs). Generic, so the slope can be differentiated exactly inside each region. A NaN or
+    /// infinite `alpha` gives NaN currents.
     pub fn cell_currents<T: Scalar>(&self, alpha: T) -> (T, T) {
         let p = &self.params;
         let zero = T::from(0.0);
+        if !alpha.re().is_finite() {
+            // NaN or infinite error: propagate NaN (the min/max below would hide it)
+            let nan = T::from(f64::NAN);
+            return (nan, nan);
+        }
         // wrap to (-pi, pi]; the shift is a constant, so derivatives are unchanged
         let turns = (alpha.re() / (2.0 * PI)).round();
         let alpha = alpha - turns * 2.0 * PI;
