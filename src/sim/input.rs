@@ -1,4 +1,15 @@
 //! Input signals `u(t)` for simulation. RK4 samples them at `t`, `t + h/2` and `t + h`.
+//!
+//! Single signals: [`Step`], [`Ramp`], [`Sine`], [`Pulse`], [`Sampled`] (zero-order hold or
+//! linear interpolation), [`Constant`], [`Zero`] and any closure `Fn(f64) -> f64`. Several
+//! inputs at once: [`FnInputs`] (a closure `Fn(f64, &mut [f64])`), [`Inputs`] (a vector of
+//! signals, one after the other), tuples `(a, b)` and `(a, b, c)` of signals, [`OnInput`] (one
+//! signal on one input, the others zero).
+//!
+//! Discontinuous signals ([`Step`], [`Pulse`], zero-order hold) take their new value *at* the
+//! switching time (`u(start) = amplitude`).
+
+use crate::error::{Error, Result};
 
 /// An input signal: writes `u(t)` (one value per model input) into `u`.
 ///
@@ -15,6 +26,7 @@ impl<F: Fn(f64) -> f64> Input for F {
     fn n_inputs(&self) -> usize {
         1
     }
+    #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
         u[0] = self(t);
     }
@@ -28,6 +40,7 @@ impl Input for Zero {
     fn n_inputs(&self) -> usize {
         self.0
     }
+    #[inline(always)]
     fn eval(&self, _t: f64, u: &mut [f64]) {
         u.fill(0.0);
     }
@@ -57,8 +70,292 @@ impl Input for Step {
     fn n_inputs(&self) -> usize {
         1
     }
+    #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
         u[0] = if t >= self.start { self.amplitude } else { 0.0 };
+    }
+}
+
+/// A ramp of `slope` starting at `start`: `u(t) = slope (t − start)` for `t >= start`, 0 before.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ramp {
+    /// Slope (units of u per second).
+    pub slope: f64,
+    /// Time the ramp starts (s).
+    pub start: f64,
+}
+
+impl Input for Ramp {
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    #[inline(always)]
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        u[0] = if t >= self.start {
+            self.slope * (t - self.start)
+        } else {
+            0.0
+        };
+    }
+}
+
+/// A sinusoid `u(t) = amplitude · sin(omega t + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sine {
+    /// Amplitude.
+    pub amplitude: f64,
+    /// Angular frequency ω (rad/s).
+    pub omega: f64,
+    /// Phase (rad).
+    pub phase: f64,
+}
+
+impl Input for Sine {
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    #[inline(always)]
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        u[0] = self.amplitude * (self.omega * t + self.phase).sin();
+    }
+}
+
+/// A rectangular pulse: `u(t) = amplitude` for `start <= t < start + width`, 0 elsewhere.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pulse {
+    /// Height of the pulse.
+    pub amplitude: f64,
+    /// Time the pulse starts (s).
+    pub start: f64,
+    /// Duration (s).
+    pub width: f64,
+}
+
+impl Input for Pulse {
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    #[inline(always)]
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        u[0] = if t >= self.start && t < self.start + self.width {
+            self.amplitude
+        } else {
+            0.0
+        };
+    }
+}
+
+/// Constant inputs: `u(t) = values` (one value per input).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constant(pub Vec<f64>);
+
+impl Input for Constant {
+    fn n_inputs(&self) -> usize {
+        self.0.len()
+    }
+    #[inline(always)]
+    fn eval(&self, _t: f64, u: &mut [f64]) {
+        u.copy_from_slice(&self.0);
+    }
+}
+
+/// How [`Sampled`] fills the time between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hold {
+    /// Zero-order hold: the value of the latest sample at or before t.
+    Zoh,
+    /// Linear interpolation between the samples around t.
+    Linear,
+}
+
+/// Sampled data, one or several channels on common sample times, held or interpolated
+/// between samples ([`Hold`]). Before the first sample the first value holds, after the last
+/// the last value.
+///
+/// ```
+/// use dynsys::sim::{Hold, Input, Sampled};
+/// let u = Sampled::new(vec![0.0, 1.0, 2.0], vec![0.0, 10.0, 0.0], Hold::Linear)?;
+/// let mut v = [0.0];
+/// u.eval(0.25, &mut v);
+/// assert_eq!(v[0], 2.5);
+/// let u = Sampled::new(vec![0.0, 1.0, 2.0], vec![0.0, 10.0, 0.0], Hold::Zoh)?;
+/// u.eval(1.5, &mut v);
+/// assert_eq!(v[0], 10.0);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sampled {
+    times: Vec<f64>,
+    /// channel-major: channel c is `values[c * len .. (c + 1) * len]`
+    values: Vec<f64>,
+    channels: usize,
+    hold: Hold,
+}
+
+impl Sampled {
+    /// One channel: `values[k]` at `times[k]`.
+    ///
+    /// # Errors
+    /// As [`multi`](Self::multi).
+    pub fn new(times: Vec<f64>, values: Vec<f64>, hold: Hold) -> Result<Sampled> {
+        Sampled::multi(times, vec![values], hold)
+    }
+
+    /// Several channels (one per model input) on common times: `channels[c][k]` at `times[k]`.
+    ///
+    /// # Errors
+    /// [`Error::Empty`] without samples or channels; [`Error::DimensionMismatch`] if a channel's
+    /// length differs from the times'; [`Error::NonFinite`] for a non-finite time or value;
+    /// [`Error::Invalid`] if the times are not strictly increasing.
+    pub fn multi(times: Vec<f64>, channels: Vec<Vec<f64>>, hold: Hold) -> Result<Sampled> {
+        if times.is_empty() {
+            return Err(Error::Empty {
+                what: "sample times".into(),
+            });
+        }
+        if channels.is_empty() {
+            return Err(Error::Empty {
+                what: "sampled channels".into(),
+            });
+        }
+        crate::error::check_finite("sample times", &times)?;
+        if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(Error::Invalid {
+                what: format!(
+                    "sample times must increase strictly: t[{}] = {} is followed by t[{}] = {}",
+                    k,
+                    times[k],
+                    k + 1,
+                    times[k + 1]
+                ),
+            });
+        }
+        let mut values = Vec::with_capacity(times.len() * channels.len());
+        for (c, ch) in channels.iter().enumerate() {
+            if ch.len() != times.len() {
+                return Err(Error::DimensionMismatch {
+                    what: format!("sampled channel {c} (one value per sample time)"),
+                    expected: (times.len(), 1),
+                    found: (ch.len(), 1),
+                });
+            }
+            crate::error::check_finite(&format!("sampled channel {c}"), ch)?;
+            values.extend_from_slice(ch);
+        }
+        Ok(Sampled {
+            times,
+            values,
+            channels: channels.len(),
+            hold,
+        })
+    }
+}
+
+impl Input for Sampled {
+    fn n_inputs(&self) -> usize {
+        self.channels
+    }
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        let len = self.times.len();
+        // number of samples at or before t
+        let k = self.times.partition_point(|&s| s <= t);
+        for (c, uc) in u.iter_mut().enumerate().take(self.channels) {
+            let v = &self.values[c * len..(c + 1) * len];
+            *uc = if k == 0 {
+                v[0]
+            } else if k == len {
+                v[len - 1]
+            } else {
+                match self.hold {
+                    Hold::Zoh => v[k - 1],
+                    Hold::Linear => {
+                        let (t0, t1) = (self.times[k - 1], self.times[k]);
+                        v[k - 1] + (v[k] - v[k - 1]) * ((t - t0) / (t1 - t0))
+                    }
+                }
+            };
+        }
+    }
+}
+
+/// A vector of input signals, each writing its own inputs one after the other (a MIMO input
+/// made of SISO pieces).
+///
+/// ```
+/// use dynsys::sim::{Input, Inputs, Sine, Step};
+/// let u = Inputs::new()
+///     .with(Step { amplitude: 12.0, start: 0.0 })   // armature voltage
+///     .with(|t: f64| if t > 1.0 { 0.01 } else { 0.0 }); // load torque
+/// let mut v = [0.0; 2];
+/// u.eval(2.0, &mut v);
+/// assert_eq!(v, [12.0, 0.01]);
+/// assert_eq!(u.n_inputs(), 2);
+/// ```
+#[derive(Default)]
+pub struct Inputs {
+    parts: Vec<Box<dyn Input + Send + Sync>>,
+}
+
+impl std::fmt::Debug for Inputs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "Inputs({} parts, {} inputs)",
+            self.parts.len(),
+            self.n_inputs()
+        )
+    }
+}
+
+impl Inputs {
+    /// No signals yet.
+    pub fn new() -> Inputs {
+        Inputs::default()
+    }
+    /// Appends a signal (its values follow those of the signals before it).
+    pub fn with<I: Input + Send + Sync + 'static>(mut self, signal: I) -> Inputs {
+        self.parts.push(Box::new(signal));
+        self
+    }
+}
+
+impl Input for Inputs {
+    fn n_inputs(&self) -> usize {
+        self.parts.iter().map(|p| p.n_inputs()).sum()
+    }
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        let mut at = 0;
+        for p in &self.parts {
+            let k = p.n_inputs();
+            p.eval(t, &mut u[at..at + k]);
+            at += k;
+        }
+    }
+}
+
+impl<A: Input, B: Input> Input for (A, B) {
+    fn n_inputs(&self) -> usize {
+        self.0.n_inputs() + self.1.n_inputs()
+    }
+    #[inline(always)]
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        let (a, b) = u.split_at_mut(self.0.n_inputs());
+        self.0.eval(t, a);
+        self.1.eval(t, b);
+    }
+}
+
+impl<A: Input, B: Input, C: Input> Input for (A, B, C) {
+    fn n_inputs(&self) -> usize {
+        self.0.n_inputs() + self.1.n_inputs() + self.2.n_inputs()
+    }
+    #[inline(always)]
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        let (a, rest) = u.split_at_mut(self.0.n_inputs());
+        let (b, c) = rest.split_at_mut(self.1.n_inputs());
+        self.0.eval(t, a);
+        self.1.eval(t, b);
+        self.2.eval(t, c);
     }
 }
 
@@ -99,6 +396,7 @@ impl<I: Input> Input for OnInput<I> {
     fn n_inputs(&self) -> usize {
         self.n
     }
+    #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
         u.fill(0.0);
         if self.index < u.len() {

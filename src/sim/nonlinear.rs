@@ -4,6 +4,9 @@
 
 use num_dual::DualNum;
 
+use super::input::Input;
+use super::{Grid, Sink, diverged};
+use crate::error::{Error, Result};
 use crate::ss::StateSpace;
 
 /// The scalars a [`Dynamics`] model is evaluated with: `f64` for simulation, num-dual's dual
@@ -90,4 +93,272 @@ impl Dynamics for StateSpace {
             *yi = acc;
         }
     }
+}
+
+/// Scratch space of one RK4 step of an `n`-state model (the four stages and a trial state),
+/// made once and reused so stepping allocates nothing.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Rk4Work {
+    k: Vec<f64>,
+    n: usize,
+}
+
+impl Rk4Work {
+    /// Scratch space for models with `n` states.
+    pub fn new(n: usize) -> Rk4Work {
+        Rk4Work {
+            k: vec![0.0; 5 * n],
+            n,
+        }
+    }
+    /// The number of states it was made for.
+    pub fn n_states(&self) -> usize {
+        self.n
+    }
+}
+
+/// One classic RK4 step in place, no checks (lengths: `x`, `k1..k4`, `tmp` = n).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn rk4_step_raw<D: Dynamics + ?Sized>(
+    model: &D,
+    t: f64,
+    h: f64,
+    x: &mut [f64],
+    u0: &[f64],
+    um: &[f64],
+    u1: &[f64],
+    k1: &mut [f64],
+    k2: &mut [f64],
+    k3: &mut [f64],
+    k4: &mut [f64],
+    tmp: &mut [f64],
+) {
+    let n = x.len();
+    let hh = 0.5 * h;
+    let tm = t + hh;
+    model.derivatives(t, x, u0, k1);
+    for i in 0..n {
+        tmp[i] = x[i] + hh * k1[i];
+    }
+    model.derivatives(tm, tmp, um, k2);
+    for i in 0..n {
+        tmp[i] = x[i] + hh * k2[i];
+    }
+    model.derivatives(tm, tmp, um, k3);
+    for i in 0..n {
+        tmp[i] = x[i] + h * k3[i];
+    }
+    model.derivatives(t + h, tmp, u1, k4);
+    let h6 = h / 6.0;
+    for i in 0..n {
+        x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+}
+
+impl crate::sim::Rk4 {
+    /// One classic RK4 step of `dx/dt = f(t, x, u)` from `(t, x)` with step `h`, in place:
+    /// `x ← x + h/6 (k1 + 2 k2 + 2 k3 + k4)` with
+    /// `k1 = f(t, x, u0)`, `k2 = f(t + h/2, x + h/2 k1, um)`, `k3 = f(t + h/2, x + h/2 k2, um)`,
+    /// `k4 = f(t + h, x + h k3, u1)` — `f` is called exactly 4 times.
+    ///
+    /// The building block of every run of [`Rk4`](crate::sim::Rk4), public for code that steps
+    /// a model itself (e.g. feeding delayed inputs from a history buffer). It does not check
+    /// that the new state is finite.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if `x`, `work` or an input slice does not fit the model.
+    ///
+    /// ```
+    /// use dynsys::sim::{Dynamics, Rk4, Rk4Work, Scalar};
+    /// /// dx/dt = t^3: RK4 integrates it exactly.
+    /// struct Cubic;
+    /// impl Dynamics for Cubic {
+    ///     fn n_states(&self) -> usize { 1 }
+    ///     fn n_inputs(&self) -> usize { 0 }
+    ///     fn derivatives<T: Scalar>(&self, t: f64, _x: &[T], _u: &[T], dx: &mut [T]) {
+    ///         dx[0] = T::from(t * t * t);
+    ///     }
+    /// }
+    /// let mut x = [0.0];
+    /// let mut work = Rk4Work::new(1);
+    /// Rk4::step_dynamics(&Cubic, 0.0, 2.0, &mut x, &[], &[], &[], &mut work)?;
+    /// assert_eq!(x[0], 4.0); // 2^4 / 4
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_dynamics<D: Dynamics + ?Sized>(
+        model: &D,
+        t: f64,
+        h: f64,
+        x: &mut [f64],
+        u0: &[f64],
+        um: &[f64],
+        u1: &[f64],
+        work: &mut Rk4Work,
+    ) -> Result<()> {
+        let (n, m) = (model.n_states(), model.n_inputs());
+        for (what, len, want) in [
+            ("state x", x.len(), n),
+            ("work space (Rk4Work::new(n))", work.n, n),
+            ("input u0", u0.len(), m),
+            ("input um", um.len(), m),
+            ("input u1", u1.len(), m),
+        ] {
+            if len != want {
+                return Err(Error::DimensionMismatch {
+                    what: what.into(),
+                    expected: (want, 1),
+                    found: (len, 1),
+                });
+            }
+        }
+        let (k1, rest) = work.k.split_at_mut(n);
+        let (k2, rest) = rest.split_at_mut(n);
+        let (k3, rest) = rest.split_at_mut(n);
+        let (k4, tmp) = rest.split_at_mut(n);
+        rk4_step_raw(model, t, h, x, u0, um, u1, k1, k2, k3, k4, tmp);
+        Ok(())
+    }
+}
+
+/// Largest number of states run with stack arrays (sizes known at compile time).
+const MAX_FIXED_N: usize = 6;
+/// Inputs are sampled into stack buffers up to this many, heap buffers (made once) above.
+const MAX_STACK_M: usize = 8;
+
+/// Runs a nonlinear model on `grid` (dimensions already validated, x0 finite).
+pub(crate) fn run<D: Dynamics + ?Sized, I: Input + ?Sized, S: Sink>(
+    model: &D,
+    input: &I,
+    x0: &[f64],
+    grid: &Grid,
+    sink: &mut S,
+) -> Result<()> {
+    let n = model.n_states();
+    macro_rules! fixed {
+        ($($nn:literal),*) => {
+            match n {
+                $( $nn => run_fixed::<$nn, D, I, S>(model, input, x0, grid, sink), )*
+                _ => run_dyn(model, input, x0, grid, sink),
+            }
+        };
+    }
+    const _: () = assert!(MAX_FIXED_N == 6);
+    fixed!(1, 2, 3, 4, 5, 6)
+}
+
+fn run_fixed<const N: usize, D: Dynamics + ?Sized, I: Input + ?Sized, S: Sink>(
+    model: &D,
+    input: &I,
+    x0: &[f64],
+    grid: &Grid,
+    sink: &mut S,
+) -> Result<()> {
+    let mut x = [0.0; N];
+    x.copy_from_slice(x0);
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
+        ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+    let m = model.n_inputs();
+    let mut y = vec![0.0; model.n_outputs()];
+    if m <= MAX_STACK_M {
+        let mut u = [[0.0; MAX_STACK_M]; 3];
+        let [u0, um, u1] = &mut u;
+        nl_loop(
+            model,
+            input,
+            grid,
+            sink,
+            &mut x,
+            &mut k1,
+            &mut k2,
+            &mut k3,
+            &mut k4,
+            &mut tmp,
+            &mut u0[..m],
+            &mut um[..m],
+            &mut u1[..m],
+            &mut y,
+        )
+    } else {
+        let mut u = vec![0.0; 3 * m];
+        let (u0, rest) = u.split_at_mut(m);
+        let (um, u1) = rest.split_at_mut(m);
+        nl_loop(
+            model, input, grid, sink, &mut x, &mut k1, &mut k2, &mut k3, &mut k4, &mut tmp, u0, um,
+            u1, &mut y,
+        )
+    }
+}
+
+fn run_dyn<D: Dynamics + ?Sized, I: Input + ?Sized, S: Sink>(
+    model: &D,
+    input: &I,
+    x0: &[f64],
+    grid: &Grid,
+    sink: &mut S,
+) -> Result<()> {
+    let (n, m) = (model.n_states(), model.n_inputs());
+    let mut buf = vec![0.0; 6 * n + 3 * m + model.n_outputs()];
+    let (x, rest) = buf.split_at_mut(n);
+    x.copy_from_slice(x0);
+    let (k1, rest) = rest.split_at_mut(n);
+    let (k2, rest) = rest.split_at_mut(n);
+    let (k3, rest) = rest.split_at_mut(n);
+    let (k4, rest) = rest.split_at_mut(n);
+    let (tmp, rest) = rest.split_at_mut(n);
+    let (u0, rest) = rest.split_at_mut(m);
+    let (um, rest) = rest.split_at_mut(m);
+    let (u1, y) = rest.split_at_mut(m);
+    nl_loop(
+        model, input, grid, sink, x, k1, k2, k3, k4, tmp, u0, um, u1, y,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn nl_loop<D: Dynamics + ?Sized, I: Input + ?Sized, S: Sink>(
+    model: &D,
+    input: &I,
+    grid: &Grid,
+    sink: &mut S,
+    x: &mut [f64],
+    k1: &mut [f64],
+    k2: &mut [f64],
+    k3: &mut [f64],
+    k4: &mut [f64],
+    tmp: &mut [f64],
+    u0: &mut [f64],
+    um: &mut [f64],
+    u1: &mut [f64],
+    y: &mut [f64],
+) -> Result<()> {
+    let (t0, n_steps, dt) = (grid.t0, grid.n_steps, grid.dt());
+    input.eval(t0, u0);
+    model.outputs(t0, x, u0, y);
+    sink.record(t0, x, y);
+    let every = sink.every();
+    let mut countdown = every;
+    for k in 0..n_steps {
+        let t = t0 + k as f64 * dt;
+        let t1 = if k + 1 == n_steps {
+            grid.t_end
+        } else {
+            t0 + (k + 1) as f64 * dt
+        };
+        input.eval(t + 0.5 * dt, um);
+        input.eval(t1, u1);
+        rk4_step_raw(model, t, dt, x, u0, um, u1, k1, k2, k3, k4, tmp);
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(diverged(t1, k + 1, x));
+        }
+        u0.copy_from_slice(u1);
+        countdown -= 1;
+        if countdown == 0 || k + 1 == n_steps {
+            model.outputs(t1, x, u0, y);
+            sink.record(t1, x, y);
+            countdown = every;
+        }
+    }
+    Ok(())
 }

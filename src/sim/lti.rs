@@ -1,0 +1,367 @@
+//! The LTI fast path: one RK4 step of `dx/dt = A x + B u` as a fixed linear map.
+//!
+//! # Derivation
+//! Classic RK4 with step h on `f(x, u) = A x + B u`, inputs `u0 = u(t)`, `um = u(t + h/2)`,
+//! `u1 = u(t + h)`:
+//! ```text
+//! k1 = A x + B u0
+//! k2 = A (x + h/2 k1) + B um = (A + h/2 A²) x + h/2 A B u0 + B um
+//! k3 = A (x + h/2 k2) + B um = (A + h/2 A² + h²/4 A³) x + h²/4 A² B u0 + (I + h/2 A) B um
+//! k4 = A (x + h k3) + B u1   = (A + h A² + h²/2 A³ + h³/4 A⁴) x + h³/4 A³ B u0
+//!                              + (h A + h²/2 A²) B um + B u1
+//! x+ = x + h/6 (k1 + 2 k2 + 2 k3 + k4)
+//! ```
+//! Collecting terms (write `H = h A`):
+//! ```text
+//! x+ = M x + N0 u0 + N1 um + N2 u1
+//! M  = I + H + H²/2 + H³/6 + H⁴/24
+//! N0 = h/6 (I + H + H²/2 + H³/4) B
+//! N1 = h/6 (4 I + 2 H + H²/2) B
+//! N2 = h/6 B
+//! ```
+//! `M` is the degree-4 Taylor polynomial of `e^{hA}`, and `N0 + N1 + N2` that of
+//! `∫₀ʰ e^{As} ds B` — for constant input the step is the exact discretisation to O(h⁵).
+//! The matrices depend only on A, B and the step, so a run computes them once.
+//!
+//! Small models (1–4 states, 1–2 inputs, 1–4 outputs) run in a fixed-size kernel
+//! (`nalgebra::SMatrix`, sizes known at compile time, chosen once per run);
+//! larger ones stack `[M N0 N1 N2]` into one matrix and take one in-place `gemv` a step.
+
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+
+use super::input::Input;
+use super::{Grid, Sink, diverged};
+use crate::error::{Error, Result};
+use crate::ss::StateSpace;
+
+/// The RK4 step of an LTI model as a linear map: `x+ = M x + N0 u(t) + N1 u(t + h/2)
+/// + N2 u(t + h)` (derivation in the [module docs](self)).
+///
+/// Equal to the four-stage RK4 step to rounding. Useful to anyone stepping an LTI model by
+/// hand (e.g. with a delay buffer feeding the inputs).
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use dynsys::sim::LtiPropagator;
+/// use nalgebra::dmatrix;
+/// // dx/dt = -x + u, one step of h = 0.1 from x = 1 with u = 0: the Taylor polynomial of e^-h
+/// let ss = StateSpace::new(dmatrix![-1.0], dmatrix![1.0], dmatrix![1.0], dmatrix![0.0])?;
+/// let p = LtiPropagator::new(&ss, 0.1)?;
+/// let mut x = [0.0];
+/// p.step(&[1.0], &[0.0], &[0.0], &[0.0], &mut x)?;
+/// let h: f64 = 0.1;
+/// assert!((x[0] - (1.0 - h + h * h / 2.0 - h.powi(3) / 6.0 + h.powi(4) / 24.0)).abs() < 1e-16);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct LtiPropagator {
+    h: f64,
+    m: DMatrix<f64>,
+    n0: DMatrix<f64>,
+    n1: DMatrix<f64>,
+    n2: DMatrix<f64>,
+}
+
+impl LtiPropagator {
+    /// The propagator of `model` for step `h`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for `h <= 0`, NaN or infinite.
+    pub fn new(model: &StateSpace, h: f64) -> Result<LtiPropagator> {
+        crate::error::check_positive("step size h", h)?;
+        Ok(Self::compute(model, h))
+    }
+
+    pub(crate) fn compute(model: &StateSpace, h: f64) -> LtiPropagator {
+        let n = model.n_states();
+        let eye = DMatrix::<f64>::identity(n, n);
+        let hm = model.a() * h;
+        let h2 = &hm * &hm;
+        let h3 = &h2 * &hm;
+        let h4 = &h3 * &hm;
+        let m = &eye + &hm + &h2 * 0.5 + &h3 * (1.0 / 6.0) + &h4 * (1.0 / 24.0);
+        let b = model.b();
+        let s = h / 6.0;
+        let n0 = (&eye + &hm + &h2 * 0.5 + &h3 * 0.25) * b * s;
+        let n1 = (&eye * 4.0 + &hm * 2.0 + &h2 * 0.5) * b * s;
+        let n2 = b * s;
+        LtiPropagator { h, m, n0, n1, n2 }
+    }
+
+    /// The step the matrices were computed for.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+    /// `M = I + hA + (hA)²/2 + (hA)³/6 + (hA)⁴/24` (n×n).
+    pub fn m(&self) -> &DMatrix<f64> {
+        &self.m
+    }
+    /// `N0 = h/6 (I + hA + (hA)²/2 + (hA)³/4) B` (n×m), multiplies `u(t)`.
+    pub fn n0(&self) -> &DMatrix<f64> {
+        &self.n0
+    }
+    /// `N1 = h/6 (4I + 2hA + (hA)²/2) B` (n×m), multiplies `u(t + h/2)`.
+    pub fn n1(&self) -> &DMatrix<f64> {
+        &self.n1
+    }
+    /// `N2 = h/6 B` (n×m), multiplies `u(t + h)`.
+    pub fn n2(&self) -> &DMatrix<f64> {
+        &self.n2
+    }
+
+    /// One step: writes `M x + N0 u0 + N1 um + N2 u1` into `out`.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] naming the slice whose length does not fit.
+    pub fn step(
+        &self,
+        x: &[f64],
+        u0: &[f64],
+        um: &[f64],
+        u1: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        let (n, m) = (self.m.nrows(), self.n0.ncols());
+        for (what, len, want) in [
+            ("state x", x.len(), n),
+            ("input u0", u0.len(), m),
+            ("input um", um.len(), m),
+            ("input u1", u1.len(), m),
+            ("output slice out", out.len(), n),
+        ] {
+            if len != want {
+                return Err(Error::DimensionMismatch {
+                    what: what.into(),
+                    expected: (want, 1),
+                    found: (len, 1),
+                });
+            }
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for (j, xj) in x.iter().enumerate() {
+                acc += self.m[(i, j)] * xj;
+            }
+            for (j, ((a, b), c)) in u0.iter().zip(um).zip(u1).enumerate() {
+                acc += self.n0[(i, j)] * a + self.n1[(i, j)] * b + self.n2[(i, j)] * c;
+            }
+            *o = acc;
+        }
+        Ok(())
+    }
+}
+
+/// Largest sizes run by the fixed-size kernels.
+const MAX_FIXED_N: usize = 4;
+const MAX_FIXED_M: usize = 2;
+const MAX_FIXED_P: usize = 4;
+
+/// Runs an LTI model on `grid` (already validated: dimensions fit, x0 finite).
+pub(crate) fn run<I: Input + ?Sized, S: Sink>(
+    model: &StateSpace,
+    input: &I,
+    x0: &[f64],
+    grid: &Grid,
+    sink: &mut S,
+) -> Result<()> {
+    let (n, m, p) = (model.n_states(), model.n_inputs(), model.n_outputs());
+    let h = if grid.n_steps == 0 { 1.0 } else { grid.dt() };
+    let prop = LtiPropagator::compute(model, h);
+    if (1..=MAX_FIXED_N).contains(&n)
+        && (1..=MAX_FIXED_M).contains(&m)
+        && (1..=MAX_FIXED_P).contains(&p)
+    {
+        macro_rules! dispatch {
+            ($(($nn:literal, $mm:literal, $pp:literal)),*) => {
+                match (n, m, p) {
+                    $( ($nn, $mm, $pp) => Fixed::<$nn, $mm, $pp>::new(&prop, model).run(input, x0, grid, sink), )*
+                    _ => General::new(&prop, model).run(input, x0, grid, sink),
+                }
+            };
+        }
+        dispatch!(
+            (1, 1, 1),
+            (1, 1, 2),
+            (1, 1, 3),
+            (1, 1, 4),
+            (1, 2, 1),
+            (1, 2, 2),
+            (1, 2, 3),
+            (1, 2, 4),
+            (2, 1, 1),
+            (2, 1, 2),
+            (2, 1, 3),
+            (2, 1, 4),
+            (2, 2, 1),
+            (2, 2, 2),
+            (2, 2, 3),
+            (2, 2, 4),
+            (3, 1, 1),
+            (3, 1, 2),
+            (3, 1, 3),
+            (3, 1, 4),
+            (3, 2, 1),
+            (3, 2, 2),
+            (3, 2, 3),
+            (3, 2, 4),
+            (4, 1, 1),
+            (4, 1, 2),
+            (4, 1, 3),
+            (4, 1, 4),
+            (4, 2, 1),
+            (4, 2, 2),
+            (4, 2, 3),
+            (4, 2, 4)
+        )
+    } else {
+        General::new(&prop, model).run(input, x0, grid, sink)
+    }
+}
+
+/// Fixed-size kernel: N states, M inputs, P outputs, all known at compile time.
+struct Fixed<const N: usize, const M: usize, const P: usize> {
+    m: SMatrix<f64, N, N>,
+    n0: SMatrix<f64, N, M>,
+    n1: SMatrix<f64, N, M>,
+    n2: SMatrix<f64, N, M>,
+    c: SMatrix<f64, P, N>,
+    d: SMatrix<f64, P, M>,
+}
+
+/// `src` as a fixed-size matrix (the caller guarantees the sizes match).
+fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
+    SMatrix::<f64, R, C>::from_fn(|i, j| src[(i, j)])
+}
+
+impl<const N: usize, const M: usize, const P: usize> Fixed<N, M, P> {
+    fn new(prop: &LtiPropagator, model: &StateSpace) -> Self {
+        Fixed {
+            m: fixed(&prop.m),
+            n0: fixed(&prop.n0),
+            n1: fixed(&prop.n1),
+            n2: fixed(&prop.n2),
+            c: fixed(model.c()),
+            d: fixed(model.d()),
+        }
+    }
+
+    #[inline(always)]
+    fn record<S: Sink>(&self, sink: &mut S, t: f64, x: &SVector<f64, N>, u: &[f64; M]) {
+        let y = self.c * x + self.d * SVector::<f64, M>::from(*u);
+        sink.record(t, x.as_slice(), y.as_slice());
+    }
+
+    fn run<I: Input + ?Sized, S: Sink>(
+        &self,
+        input: &I,
+        x0: &[f64],
+        grid: &Grid,
+        sink: &mut S,
+    ) -> Result<()> {
+        let mut x = SVector::<f64, N>::from_column_slice(x0);
+        let (mut u0, mut um, mut u1) = ([0.0; M], [0.0; M], [0.0; M]);
+        let (t0, n_steps, dt) = (grid.t0, grid.n_steps, grid.dt());
+        input.eval(t0, &mut u0);
+        self.record(sink, t0, &x, &u0);
+        let every = sink.every();
+        let mut countdown = every;
+        for k in 0..n_steps {
+            let t = t0 + k as f64 * dt;
+            let t1 = if k + 1 == n_steps {
+                grid.t_end
+            } else {
+                t0 + (k + 1) as f64 * dt
+            };
+            input.eval(t + 0.5 * dt, &mut um);
+            input.eval(t1, &mut u1);
+            x = self.m * x
+                + self.n0 * SVector::<f64, M>::from(u0)
+                + self.n1 * SVector::<f64, M>::from(um)
+                + self.n2 * SVector::<f64, M>::from(u1);
+            if !x.iter().all(|v| v.is_finite()) {
+                return Err(diverged(t1, k + 1, x.as_slice()));
+            }
+            u0 = u1;
+            countdown -= 1;
+            if countdown == 0 || k + 1 == n_steps {
+                self.record(sink, t1, &x, &u0);
+                countdown = every;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// General kernel: `z = [x; u0; um; u1]`, `x+ = [M N0 N1 N2] z` (one gemv), `y = [C D] [x; u0]`
+/// (`cd` holds `[C D]ᵀ`).
+struct General {
+    mn: DMatrix<f64>,
+    cd: DMatrix<f64>,
+    n: usize,
+    m: usize,
+}
+
+impl General {
+    fn new(prop: &LtiPropagator, model: &StateSpace) -> Self {
+        let (n, m, p) = (model.n_states(), model.n_inputs(), model.n_outputs());
+        let mut mn = DMatrix::zeros(n, n + 3 * m);
+        mn.columns_mut(0, n).copy_from(&prop.m);
+        mn.columns_mut(n, m).copy_from(&prop.n0);
+        mn.columns_mut(n + m, m).copy_from(&prop.n1);
+        mn.columns_mut(n + 2 * m, m).copy_from(&prop.n2);
+        // stored transposed, (n + m) × p, so the output is p dot products (gemv_tr)
+        let mut cd = DMatrix::zeros(n + m, p);
+        cd.rows_mut(0, n).copy_from(&model.c().transpose());
+        cd.rows_mut(n, m).copy_from(&model.d().transpose());
+        General { mn, cd, n, m }
+    }
+
+    fn run<I: Input + ?Sized, S: Sink>(
+        &self,
+        input: &I,
+        x0: &[f64],
+        grid: &Grid,
+        sink: &mut S,
+    ) -> Result<()> {
+        let (n, m) = (self.n, self.m);
+        let mut z = DVector::<f64>::zeros(n + 3 * m);
+        let mut xn = DVector::<f64>::zeros(n);
+        let mut y = DVector::<f64>::zeros(self.cd.ncols());
+        z.as_mut_slice()[..n].copy_from_slice(x0);
+        let (t0, n_steps, dt) = (grid.t0, grid.n_steps, grid.dt());
+        input.eval(t0, &mut z.as_mut_slice()[n..n + m]);
+        let record = |sink: &mut S, t: f64, z: &DVector<f64>, y: &mut DVector<f64>| {
+            y.gemv_tr(1.0, &self.cd, &z.rows(0, n + m), 0.0);
+            sink.record(t, &z.as_slice()[..n], y.as_slice());
+        };
+        record(sink, t0, &z, &mut y);
+        let every = sink.every();
+        let mut countdown = every;
+        for k in 0..n_steps {
+            let t = t0 + k as f64 * dt;
+            let t1 = if k + 1 == n_steps {
+                grid.t_end
+            } else {
+                t0 + (k + 1) as f64 * dt
+            };
+            {
+                let zs = z.as_mut_slice();
+                input.eval(t + 0.5 * dt, &mut zs[n + m..n + 2 * m]);
+                input.eval(t1, &mut zs[n + 2 * m..n + 3 * m]);
+            }
+            xn.gemv(1.0, &self.mn, &z, 0.0);
+            if !xn.iter().all(|v| v.is_finite()) {
+                return Err(diverged(t1, k + 1, xn.as_slice()));
+            }
+            let zs = z.as_mut_slice();
+            zs[..n].copy_from_slice(xn.as_slice());
+            zs.copy_within(n + 2 * m..n + 3 * m, n);
+            countdown -= 1;
+            if countdown == 0 || k + 1 == n_steps {
+                record(sink, t1, &z, &mut y);
+                countdown = every;
+            }
+        }
+        Ok(())
+    }
+}
