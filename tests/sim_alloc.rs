@@ -1,0 +1,179 @@
+//! No heap allocation inside the stepping loop: with a counting global allocator, the number of
+//! allocations of a run does not depend on its number of steps (in-place runs reusing a
+//! response, observer runs, nonlinear runs), and reusing a response of the right size
+//! allocates nothing for its samples.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use dynsys::prelude::*;
+use dynsys::sim::Zero;
+use nalgebra::DMatrix;
+
+struct Counting;
+
+thread_local! {
+    // per thread, so tests running in parallel do not count each other's allocations
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn bump() {
+    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        bump();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocs_of(f: impl FnOnce()) -> usize {
+    let before = ALLOCS.with(|c| c.get());
+    f();
+    ALLOCS.with(|c| c.get()) - before
+}
+
+fn system(n: usize, m: usize, p: usize) -> StateSpace {
+    // a stable chain: -1 on the diagonal, 0.5 above it
+    let a = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            -1.0
+        } else if j == i + 1 {
+            0.5
+        } else {
+            0.0
+        }
+    });
+    StateSpace::new(
+        a,
+        DMatrix::from_element(n, m, 1.0),
+        DMatrix::from_element(p, n, 1.0),
+        DMatrix::zeros(p, m),
+    )
+    .unwrap()
+}
+
+struct Pendulum;
+impl Dynamics for Pendulum {
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
+        dx[0] = x[1];
+        dx[1] = u[0] - x[0].sin() * 9.81;
+    }
+}
+
+/// A 12-state nonlinear model (the heap-buffer path).
+struct Chain;
+impl Dynamics for Chain {
+    fn n_states(&self) -> usize {
+        12
+    }
+    fn n_inputs(&self) -> usize {
+        1
+    }
+    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
+        dx[0] = u[0] - x[0];
+        for i in 1..12 {
+            dx[i] = x[i - 1].tanh() - x[i];
+        }
+    }
+}
+
+#[test]
+fn allocations_do_not_grow_with_the_number_of_steps() {
+    let h = 1e-3;
+    for (n, m, p) in [(3, 1, 1), (4, 2, 4), (3, 3, 1), (20, 2, 3)] {
+        let ss = system(n, m, p);
+        let sim = Rk4::new(h).unwrap();
+        let x0 = vec![0.1; n];
+        let u = Zero(m);
+        for t_end in [0.01, 10.0] {
+            // in place, response sized by a first run of the same length: the same count of
+            // (per-run, constant) allocations whatever the length
+            let mut r = Response::default();
+            sim.simulate_into(&ss, &u, &x0, t_end, &mut r).unwrap();
+            let short = allocs_of(|| sim.simulate_into(&ss, &u, &x0, 0.01, &mut r).unwrap());
+            sim.simulate_into(&ss, &u, &x0, t_end, &mut r).unwrap();
+            let long = allocs_of(|| sim.simulate_into(&ss, &u, &x0, t_end, &mut r).unwrap());
+            assert_eq!(short, long, "n={n} t_end={t_end}: {short} vs {long}");
+            // observer runs: O(1) memory
+            let mut acc = 0.0;
+            let obs_short = allocs_of(|| {
+                sim.simulate_observed(&ss, &u, &x0, 0.01, |_, x, _| acc += x[0])
+                    .unwrap()
+            });
+            let obs_long = allocs_of(|| {
+                sim.simulate_observed(&ss, &u, &x0, t_end, |_, x, _| acc += x[0])
+                    .unwrap()
+            });
+            assert_eq!(obs_short, obs_long);
+            // the allocating run: a constant number of allocations (its buffers), not per step
+            let a_short = allocs_of(|| drop(sim.simulate(&ss, &u, &x0, 0.01).unwrap()));
+            let a_long = allocs_of(|| drop(sim.simulate(&ss, &u, &x0, t_end).unwrap()));
+            assert_eq!(a_short, a_long);
+        }
+    }
+}
+
+#[test]
+fn nonlinear_runs_do_not_allocate_per_step() {
+    let sim = Rk4::new(1e-3).unwrap();
+    let u = Step::unit();
+    let mut r = Response::default();
+    for (model_runs, x0) in [(0usize, vec![0.1, 0.0]), (1, vec![0.0; 12])] {
+        let run = |t_end: f64, r: &mut Response| {
+            if model_runs == 0 {
+                sim.simulate_nonlinear_into(&Pendulum, &u, &x0, t_end, r)
+                    .unwrap()
+            } else {
+                sim.simulate_nonlinear_into(&Chain, &u, &x0, t_end, r)
+                    .unwrap()
+            }
+        };
+        run(20.0, &mut r);
+        let long = allocs_of(|| run(20.0, &mut r));
+        run(0.01, &mut r);
+        let short = allocs_of(|| run(0.01, &mut r));
+        assert_eq!(short, long);
+        // the decimated, observed variant never stores samples
+        let dec = sim.keep_every(1000).unwrap();
+        let mut last = 0.0;
+        let a = allocs_of(|| {
+            dec.simulate_nonlinear_observed(&Pendulum, &u, &[0.1, 0.0], 0.01, |t, _, _| last = t)
+                .unwrap()
+        });
+        let b = allocs_of(|| {
+            dec.simulate_nonlinear_observed(&Pendulum, &u, &[0.1, 0.0], 20.0, |t, _, _| last = t)
+                .unwrap()
+        });
+        assert_eq!(a, b);
+        assert_eq!(last, 20.0);
+    }
+}
+
+#[test]
+fn a_fixed_size_in_place_run_allocates_only_its_propagator() {
+    // the small-model path allocates a bounded, small number of times per run (the propagator
+    // matrices), none for the samples when the response already has room
+    let ss = system(3, 1, 1);
+    let sim = Rk4::new(1e-4).unwrap();
+    let mut r = Response::default();
+    sim.step_on_into(&ss, 0, 1.0, &mut r).unwrap();
+    let n = allocs_of(|| sim.step_on_into(&ss, 0, 1.0, &mut r).unwrap());
+    assert!(n < 40, "{n} allocations");
+}
