@@ -349,8 +349,8 @@ impl General {
                 input.eval(t + 0.5 * dt, &mut zs[n + m..n + 2 * m]);
                 input.eval(t1, &mut zs[n + 2 * m..n + 3 * m]);
             }
-            xn.gemv(1.0, &self.mn, &z, 0.0);
-            if !xn.iter().all(|v| v.is_finite()) {
+            matvec(xn.as_mut_slice(), self.mn.as_slice(), z.as_slice());
+            if !all_finite(xn.as_slice()) {
                 return Err(diverged(t1, k + 1, xn.as_slice()));
             }
             let zs = z.as_mut_slice();
@@ -364,4 +364,39 @@ impl General {
         }
         Ok(())
     }
+}
+
+/// `out = A z` for a column-major `A` (`out.len()` rows, `z.len()` columns), four columns at a
+/// time so `out` is read and written once per four columns; the inner loops vectorise.
+#[inline]
+fn matvec(out: &mut [f64], a: &[f64], z: &[f64]) {
+    let n = out.len();
+    out.fill(0.0);
+    if n == 0 {
+        return;
+    }
+    let mut cols = a.chunks_exact(4 * n);
+    let mut zs = z.chunks_exact(4);
+    for (c, w) in (&mut cols).zip(&mut zs) {
+        let (c0, rest) = c.split_at(n);
+        let (c1, rest) = rest.split_at(n);
+        let (c2, c3) = rest.split_at(n);
+        let (w0, w1, w2, w3) = (w[0], w[1], w[2], w[3]);
+        for i in 0..n {
+            out[i] += w0 * c0[i] + w1 * c1[i] + w2 * c2[i] + w3 * c3[i];
+        }
+    }
+    for (c, w) in cols.remainder().chunks_exact(n).zip(zs.remainder()) {
+        for (o, ci) in out.iter_mut().zip(c) {
+            *o += w * ci;
+        }
+    }
+}
+
+/// True when every value is finite; branch-free over the slice so it vectorises.
+#[inline]
+fn all_finite(x: &[f64]) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    !x.iter()
+        .fold(false, |bad, v| bad | (v.to_bits() & EXP == EXP))
 }

@@ -1,0 +1,140 @@
+//! Criterion benches of the RK4 core, each next to its hand-written limit (see
+//! `benches/cases/mod.rs`). Quick runs: `cargo bench --bench sim -- --warm-up-time 1
+//! --measurement-time 2`. For a table with ratios, `cargo run --release --example bench_report`.
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use dynsys::prelude::*;
+use dynsys::sim::{Constant, Zero};
+
+mod cases;
+
+fn dc_motor(c: &mut Criterion) {
+    let motor = cases::dc_motor();
+    let h = 1e-5;
+    let sim = Rk4::new(h).unwrap();
+    let mut g = c.benchmark_group("dc_motor_step");
+    g.sample_size(10);
+    for steps in [10_000usize, 100_000, 1_000_000] {
+        let t_end = steps as f64 * h;
+        g.throughput(Throughput::Elements(steps as u64));
+        let mut resp = Response::default();
+        g.bench_with_input(BenchmarkId::new("simulate_into", steps), &steps, |b, _| {
+            b.iter(|| {
+                sim.simulate_into(&motor, &Step::unit(), &[0.0; 3], t_end, &mut resp)
+                    .unwrap();
+                black_box(&resp);
+            })
+        });
+        g.bench_with_input(
+            BenchmarkId::new("step_allocating", steps),
+            &steps,
+            |b, _| b.iter(|| black_box(sim.step(&motor, t_end).unwrap())),
+        );
+        let mut hand = cases::DcMotorHand::new(&motor, h, steps);
+        g.bench_with_input(BenchmarkId::new("hand_smatrix", steps), &steps, |b, _| {
+            b.iter(|| hand.run())
+        });
+    }
+    g.finish();
+}
+
+fn large(c: &mut Criterion) {
+    let mut g = c.benchmark_group("random_stable");
+    g.sample_size(10);
+    let steps = 20_000usize;
+    let h = 1e-3;
+    let sim = Rk4::new(h).unwrap();
+    for n in [16usize, 64] {
+        let model = cases::random_stable(n, 42 + n as u64);
+        let x0 = vec![0.1; n];
+        let mut resp = Response::default();
+        g.throughput(Throughput::Elements(steps as u64));
+        g.bench_with_input(BenchmarkId::new("simulate_into", n), &n, |b, _| {
+            b.iter(|| {
+                sim.simulate_into(&model, &Step::unit(), &x0, steps as f64 * h, &mut resp)
+                    .unwrap();
+                black_box(&resp);
+            })
+        });
+        let mut hand = cases::GemvHand::new(&model, h, steps);
+        g.bench_with_input(BenchmarkId::new("hand_gemv", n), &n, |b, _| {
+            b.iter(|| hand.run())
+        });
+    }
+    g.finish();
+}
+
+fn nonlinear(c: &mut Criterion) {
+    let mut g = c.benchmark_group("nonlinear");
+    g.sample_size(10);
+    let steps = 100_000usize;
+    let h = 1e-5;
+    let sim = Rk4::new(h).unwrap();
+    let t_end = steps as f64 * h;
+    let dt = sim.grid(0.0, t_end).unwrap().dt();
+    g.throughput(Throughput::Elements(steps as u64));
+    let mut resp = Response::default();
+    g.bench_function("pendulum_dynamics", |b| {
+        b.iter(|| {
+            sim.simulate_nonlinear_into(&cases::Pendulum, &Zero(0), &[0.5, 0.0], t_end, &mut resp)
+                .unwrap();
+            black_box(&resp);
+        })
+    });
+    let mut buf = vec![0.0; 5 * (steps + 1)];
+    g.bench_function("pendulum_hand", |b| {
+        b.iter(|| cases::pendulum_hand(steps, dt, &mut buf))
+    });
+    let (x0, e0) = cases::maglev_equilibrium();
+    let u = Constant(vec![e0]);
+    g.bench_function("maglev_dynamics", |b| {
+        b.iter(|| {
+            sim.simulate_nonlinear_into(&cases::Maglev, &u, &x0, t_end, &mut resp)
+                .unwrap();
+            black_box(&resp);
+        })
+    });
+    let mut buf = vec![0.0; 7 * (steps + 1)];
+    g.bench_function("maglev_hand", |b| {
+        b.iter(|| cases::maglev_hand(steps, dt, &mut buf))
+    });
+    g.finish();
+}
+
+#[cfg(feature = "rayon")]
+fn batch(c: &mut Criterion) {
+    let mut g = c.benchmark_group("batch_1000_dc_motors");
+    g.sample_size(10);
+    let (variants, steps, h) = (1000usize, 10_000usize, 1e-5);
+    let models = cases::dc_motor_variants(variants);
+    let sim = Rk4::new(h).unwrap();
+    g.throughput(Throughput::Elements((variants * steps) as u64));
+    for threads in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut out = Vec::new();
+        g.bench_with_input(BenchmarkId::new("threads", threads), &threads, |b, _| {
+            b.iter(|| {
+                pool.install(|| {
+                    black_box(sim.simulate_batch_into(
+                        &models,
+                        &Step::unit(),
+                        &[0.0; 3],
+                        steps as f64 * h,
+                        &mut out,
+                    ))
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+#[cfg(not(feature = "rayon"))]
+fn batch(_c: &mut Criterion) {}
+
+criterion_group!(benches, dc_motor, large, nonlinear, batch);
+criterion_main!(benches);
