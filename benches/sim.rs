@@ -115,20 +115,41 @@ fn batch(c: &mut Criterion) {
             .num_threads(threads)
             .build()
             .unwrap();
-        let mut out = Vec::new();
-        g.bench_with_input(BenchmarkId::new("threads", threads), &threads, |b, _| {
-            b.iter(|| {
-                pool.install(|| {
-                    black_box(sim.simulate_batch_into(
-                        &models,
-                        &Step::unit(),
-                        &[0.0; 3],
-                        steps as f64 * h,
-                        &mut out,
-                    ))
+        g.bench_with_input(
+            BenchmarkId::new("final_angle_threads", threads),
+            &threads,
+            |b, _| {
+                b.iter(|| {
+                    pool.install(|| {
+                        black_box(sim.simulate_batch_with(
+                            &models,
+                            &Step::unit(),
+                            &[0.0; 3],
+                            steps as f64 * h,
+                            |r| *r.state(2).last().unwrap(),
+                        ))
+                    })
                 })
-            })
-        });
+            },
+        );
+        let mut out = Vec::new();
+        g.bench_with_input(
+            BenchmarkId::new("all_kept_threads", threads),
+            &threads,
+            |b, _| {
+                b.iter(|| {
+                    pool.install(|| {
+                        black_box(sim.simulate_batch_into(
+                            &models,
+                            &Step::unit(),
+                            &[0.0; 3],
+                            steps as f64 * h,
+                            &mut out,
+                        ))
+                    })
+                })
+            },
+        );
     }
     g.finish();
 }

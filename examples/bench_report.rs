@@ -4,7 +4,8 @@
 //! the allocating `step()` for the dc motor) and of a hand-written loop doing the same work
 //! (same signals stored into buffers reused across runs), and their ratio. Figures are medians
 //! of several interleaved repetitions. `DYNSYS_FAST=1` runs a few thousand steps a case (CI).
-//! Build with `--release`, and `--features rayon` for the batch row. The cases (models and
+//! Build with `--release`, and `--features rayon` for the batch rows (columns there: ns per
+//! step on 1 thread, on 2 threads, and the speed-up). The cases (models and
 //! hand-written loops) live in `benches/cases/mod.rs`, shared with the criterion benches.
 use std::hint::black_box;
 use std::time::Instant;
@@ -198,7 +199,41 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
     );
     println!(
         "{:<46} {one:>10.2} {two:>10.2} {:>7.2}x speed-up (1 thread / 2 threads)",
-        format!("batch {variants} x {steps} steps, 1 vs 2 threads"),
+        format!("batch {variants}x{steps}, all responses kept"),
+        one / two
+    );
+    drop((r1, r2));
+    // the same sweep keeping one figure per variant (responses reused per worker, in cache)
+    let summary = |r: &Response| *r.state(2).last().unwrap_or(&0.0);
+    let (one, two) = race(
+        reps,
+        variants * steps,
+        || {
+            pool1.install(|| {
+                black_box(sim.simulate_batch_with(
+                    &models,
+                    &Step::unit(),
+                    &[0.0; 3],
+                    t_end,
+                    summary,
+                ))
+            });
+        },
+        || {
+            pool2.install(|| {
+                black_box(sim.simulate_batch_with(
+                    &models,
+                    &Step::unit(),
+                    &[0.0; 3],
+                    t_end,
+                    summary,
+                ))
+            });
+        },
+    );
+    println!(
+        "{:<46} {one:>10.2} {two:>10.2} {:>7.2}x speed-up (1 thread / 2 threads)",
+        format!("batch {variants}x{steps}, final angle kept"),
         one / two
     );
     Ok(())

@@ -310,6 +310,12 @@ fn grid_lands_exactly_on_t_end_without_drift() {
             assert_eq!(g.dt(), t_end / n as f64);
         }
     }
+    // a quotient a rounding away from an integer is that integer
+    assert_eq!(Rk4::new(0.1).unwrap().grid(0.0, 1.1).unwrap().n_steps, 11);
+    assert_eq!(
+        Rk4::new(0.1).unwrap().grid(0.0, 1.1000001).unwrap().n_steps,
+        12
+    );
     // a run's recorded times are t_k = k (span / n), the last exactly t_end
     let ss = dc_motor();
     let r = Rk4::new(0.1).unwrap().step(&ss, 0.3).unwrap();
@@ -540,4 +546,39 @@ fn dc_motor_is_an_integrator() {
     assert!((r.state(1)[k2] / (ea * speed_gain) - 1.0).abs() < 1e-9);
     // and the angle keeps growing: no steady state
     assert!(theta[k2] > theta[k1] + 0.019 * ea * speed_gain);
+}
+
+#[test]
+fn static_gains_and_models_without_inputs() {
+    let sim = Rk4::new(0.1).unwrap();
+    // y = D u, no states
+    let gain = StateSpace::from_gain(DMatrix::from_row_slice(2, 1, &[2.0, -3.0])).unwrap();
+    let r = sim.step(&gain, 1.0).unwrap();
+    assert_eq!(r.n_states(), 0);
+    assert!(r.output(0).iter().all(|&y| y == 2.0));
+    assert!(r.output(1).iter().all(|&y| y == -3.0));
+    // no inputs: dx/dt = -x (general kernel), exact e^-t to RK4 accuracy
+    let free = StateSpace::new(
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::zeros(1, 0),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::zeros(1, 0),
+    )
+    .unwrap();
+    let r = sim.initial(&free, &[1.0], 2.0).unwrap();
+    assert!((r.output(0).last().unwrap() - (-2.0f64).exp()).abs() < 1e-5);
+    assert!(sim.step(&free, 1.0).is_err());
+    // no outputs
+    let silent = StateSpace::new(
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::zeros(0, 1),
+        DMatrix::zeros(0, 1),
+    )
+    .unwrap();
+    let r = sim.step(&silent, 1.0).unwrap();
+    assert_eq!(r.n_outputs(), 0);
+    assert!(r.output(0).is_empty());
+    assert!(r.step_info().is_err());
+    assert!((r.state(0).last().unwrap() - (1.0 - (-1.0f64).exp())).abs() < 1e-5);
 }

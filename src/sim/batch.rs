@@ -58,6 +58,46 @@ impl Rk4 {
             .collect()
     }
 
+    /// Runs every model and hands its response to `summary`, keeping only what it returns:
+    /// `results[i] = summary(&response of models[i])`. Each worker thread reuses one response,
+    /// so the batch needs memory for a few responses, not for all of them, and stays in cache
+    /// (a sweep over 1000 variants of 10⁴ steps stores 400 MB with
+    /// [`simulate_batch`](Self::simulate_batch), which then runs at memory speed).
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// let models: Vec<StateSpace> = [1.0, 2.0]
+    ///     .iter()
+    ///     .map(|&a| TransferFunction::new(&[a], &[1.0, a])?.to_state_space())
+    ///     .collect::<Result<_, _>>()?;
+    /// let finals = Rk4::new(1e-3)?.simulate_batch_with(&models, &Step::unit(), &[0.0], 1.0, |r| {
+    ///     *r.output(0).last().unwrap()
+    /// });
+    /// assert!((finals[1].as_ref().unwrap() - (1.0 - (-2.0f64).exp())).abs() < 1e-10);
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn simulate_batch_with<I, R, F>(
+        &self,
+        models: &[StateSpace],
+        input: &I,
+        x0: &[f64],
+        t_end: f64,
+        summary: F,
+    ) -> Vec<Result<R>>
+    where
+        I: Input + Sync + ?Sized,
+        R: Send,
+        F: Fn(&Response) -> R + Sync,
+    {
+        models
+            .par_iter()
+            .map_init(Response::default, |r, m| {
+                self.simulate_into(m, input, x0, t_end, r)
+                    .map(|()| summary(r))
+            })
+            .collect()
+    }
+
     /// Nonlinear variants: every model of `models` from `x0` under `input`, in parallel,
     /// results in order.
     pub fn simulate_nonlinear_batch<D: Dynamics + Sync, I: Input + Sync + ?Sized>(

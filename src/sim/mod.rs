@@ -3,7 +3,8 @@
 //! Classic fourth-order Runge–Kutta with a fixed step.
 //!
 //! **Time grid.** A run from `t0` to `t_end` takes `n = ceil((t_end − t0) / h)` steps of exactly
-//! `dt = (t_end − t0) / n` (never larger than `h`). The k-th time is `t0 + k·dt`, one
+//! `dt = (t_end − t0) / n` (not larger than `h`, up to the rounding tolerance of
+//! [`Rk4::grid`]). The k-th time is `t0 + k·dt`, one
 //! multiplication, no accumulation — so times do not drift by repeated addition — and the last
 //! sample is exactly `t_end`.
 //!
@@ -182,7 +183,10 @@ impl Rk4 {
         self.every
     }
 
-    /// The grid of a run from `t0` to `t_end`: `n = ceil((t_end − t0) / h)` steps.
+    /// The grid of a run from `t0` to `t_end`: `n = ceil((t_end − t0) / h)` steps, where a
+    /// quotient within 1e-12 (relative) of an integer counts as that integer (so a step of 0.1
+    /// over 1.1 s gives 11 steps, although `1.1 / 0.1` rounds to 11.000000000000002; the step
+    /// taken then exceeds `h` by at most that relative 1e-12).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if a time is not finite or `t_end < t0`, or if the run
@@ -204,7 +208,15 @@ impl Rk4 {
                 reason: format!("must not be before the start time {t0}"),
             });
         }
-        let steps = ((t_end - t0) / self.h).ceil();
+        let q = (t_end - t0) / self.h;
+        // a quotient within 1e-12 (relative) of an integer is that integer: h = 0.1 over 1.1 s
+        // takes 11 steps, not 12 because 1.1 / 0.1 = 11.000000000000002
+        let r = q.round();
+        let steps = if (q - r).abs() <= 1e-12 * r.max(1.0) {
+            r
+        } else {
+            q.ceil()
+        };
         if steps.partial_cmp(&((usize::MAX / 2) as f64)) != Some(std::cmp::Ordering::Less) {
             return Err(Error::InvalidParameter {
                 name: "end time t_end".into(),

@@ -1,0 +1,74 @@
+//! Batch runs (feature `rayon`): one result per variant, in order, equal to the runs one by one.
+#![cfg(feature = "rayon")]
+mod sim_util;
+
+use dynsys::prelude::*;
+use dynsys::sim::Zero;
+use sim_util::{Rng, random_stable};
+
+#[test]
+fn batch_results_are_in_order_and_equal_to_single_runs() {
+    let mut rng = Rng::new(21);
+    let models: Vec<StateSpace> = (0..40)
+        .map(|k| random_stable(&mut rng, 1 + k % 6, 1 + k % 2, 1 + k % 3, 0.5))
+        .collect();
+    let sim = Rk4::new(1e-2).unwrap();
+    // same input size for all: use models with one input only for the shared-input batch
+    let single: Vec<StateSpace> = models
+        .iter()
+        .filter(|m| m.n_inputs() == 1 && m.n_states() == 3)
+        .cloned()
+        .collect();
+    assert!(single.len() >= 3);
+    let batch = sim.simulate_batch(&single, &Step::unit(), &[0.0; 3], 2.0);
+    assert_eq!(batch.len(), single.len());
+    for (m, r) in single.iter().zip(&batch) {
+        assert_eq!(r.as_ref().unwrap(), &sim.step(m, 2.0).unwrap());
+    }
+    let mut reused = Vec::new();
+    let status = sim.simulate_batch_into(&single, &Step::unit(), &[0.0; 3], 2.0, &mut reused);
+    assert!(status.iter().all(|s| s.is_ok()));
+    for (r, b) in reused.iter().zip(&batch) {
+        assert_eq!(r, b.as_ref().unwrap());
+    }
+    let finals = sim.simulate_batch_with(&single, &Step::unit(), &[0.0; 3], 2.0, |r| {
+        *r.output(0).last().unwrap()
+    });
+    for (f, b) in finals.iter().zip(&batch) {
+        assert_eq!(
+            *f.as_ref().unwrap(),
+            *b.as_ref().unwrap().output(0).last().unwrap()
+        );
+    }
+    // a variant that does not fit gives its own error, in its place
+    let mixed = vec![single[0].clone(), models[1].clone(), single[1].clone()];
+    let out = sim.simulate_batch(&mixed, &Zero(1), &[0.0; 3], 1.0);
+    assert!(out[0].is_ok() && out[2].is_ok());
+    assert_eq!(
+        models[1].n_states() != 3 || models[1].n_inputs() != 1,
+        out[1].is_err()
+    );
+    // nonlinear batch and the generic map
+    let nl = sim.simulate_nonlinear_batch(&single, &Step::unit(), &[0.0; 3], 2.0);
+    for (a, b) in nl.iter().zip(&batch) {
+        let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+        assert!(sim_util::max_abs_diff(a.output(0), b.output(0)) < 1e-12);
+    }
+    let amps = [1.0, 2.0, 3.0, 4.0];
+    let runs = dynsys::sim::batch::map(&amps, |&a| {
+        sim.simulate(
+            &single[0],
+            &Step {
+                amplitude: a,
+                start: 0.0,
+            },
+            &[0.0; 3],
+            1.0,
+        )
+        .map(|r| *r.output(0).last().unwrap())
+    });
+    let unit = *sim.step(&single[0], 1.0).unwrap().output(0).last().unwrap();
+    for (a, r) in amps.iter().zip(runs) {
+        assert!((r.unwrap() - a * unit).abs() <= 1e-12 * (1.0 + unit.abs() * a));
+    }
+}
