@@ -582,3 +582,64 @@ fn static_gains_and_models_without_inputs() {
     assert!(r.step_info().is_err());
     assert!((r.state(0).last().unwrap() - (1.0 - (-1.0f64).exp())).abs() < 1e-5);
 }
+
+/// Stepping by hand with the public step on the run's grid reproduces a run bit for bit, and
+/// the step differentiates with dual numbers: d x(h) / d x0 of dx/dt = -x is the Taylor
+/// polynomial of e^-h.
+#[test]
+fn public_step_reproduces_a_run_and_differentiates() {
+    struct Pendulum;
+    impl Dynamics for Pendulum {
+        fn n_states(&self) -> usize {
+            2
+        }
+        fn n_inputs(&self) -> usize {
+            1
+        }
+        fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
+            dx[0] = x[1];
+            dx[1] = u[0] - x[0].sin() * 9.81;
+        }
+    }
+    let sim = Rk4::new(0.01).unwrap();
+    let u = |t: f64| (3.0 * t).cos();
+    let r = sim
+        .simulate_nonlinear(&Pendulum, &u, &[0.3, 0.0], 1.0)
+        .unwrap();
+    let g = sim.grid(0.0, 1.0).unwrap();
+    let mut x = [0.3, 0.0];
+    let mut work = Rk4Work::new(2);
+    for k in 0..g.n_steps {
+        let t = g.time(k);
+        let (t1, h) = (g.time(k + 1), g.dt());
+        Rk4::step_dynamics(
+            &Pendulum,
+            t,
+            h,
+            &mut x,
+            &[u(t)],
+            &[u(t + 0.5 * h)],
+            &[u(t1)],
+            &mut work,
+        )
+        .unwrap();
+        assert_eq!(x[0], r.state(0)[k + 1], "step {k}");
+        assert_eq!(x[1], r.state(1)[k + 1], "step {k}");
+    }
+    use num_dual::Dual64;
+    let decay = StateSpace::new(
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::zeros(1, 1),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::zeros(1, 1),
+    )
+    .unwrap();
+    let mut xd = [Dual64::from(1.0).derivative()];
+    let zero = [Dual64::from(0.0)];
+    let mut wd = Rk4Work::<Dual64>::new(1);
+    let h: f64 = 0.1;
+    Rk4::step_dynamics(&decay, 0.0, h, &mut xd, &zero, &zero, &zero, &mut wd).unwrap();
+    let taylor = 1.0 - h + h * h / 2.0 - h.powi(3) / 6.0 + h.powi(4) / 24.0;
+    assert!((xd[0].eps - taylor).abs() < 1e-15);
+    assert!((xd[0].re - taylor).abs() < 1e-15);
+}

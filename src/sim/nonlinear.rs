@@ -96,18 +96,19 @@ impl Dynamics for StateSpace {
 }
 
 /// Scratch space of one RK4 step of an `n`-state model (the four stages and a trial state),
-/// made once and reused so stepping allocates nothing.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Rk4Work {
-    k: Vec<f64>,
+/// made once and reused so stepping allocates nothing. `T` is the scalar (`f64`, or a dual
+/// number to differentiate a step).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rk4Work<T = f64> {
+    k: Vec<T>,
     n: usize,
 }
 
-impl Rk4Work {
+impl<T: Scalar> Rk4Work<T> {
     /// Scratch space for models with `n` states.
-    pub fn new(n: usize) -> Rk4Work {
+    pub fn new(n: usize) -> Rk4Work<T> {
         Rk4Work {
-            k: vec![0.0; 5 * n],
+            k: vec![T::from(0.0); 5 * n],
             n,
         }
     }
@@ -118,41 +119,45 @@ impl Rk4Work {
 }
 
 /// One classic RK4 step in place, no checks (lengths: `x`, `k1..k4`, `tmp` = n).
+///
+/// Operation order (relied on by code that reproduces a run step by step):
+/// `tmp = x + k1·(h/2)`, `tmp = x + k2·(h/2)`, `tmp = x + k3·h`,
+/// `x = x + (k1 + k2·2 + k3·2 + k4)·(h/6)`; stage times `t`, `t + h/2`, `t + h/2`, `t + h`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn rk4_step_raw<D: Dynamics + ?Sized>(
+pub(crate) fn rk4_step_raw<D: Dynamics + ?Sized, T: Scalar>(
     model: &D,
     t: f64,
     h: f64,
-    x: &mut [f64],
-    u0: &[f64],
-    um: &[f64],
-    u1: &[f64],
-    k1: &mut [f64],
-    k2: &mut [f64],
-    k3: &mut [f64],
-    k4: &mut [f64],
-    tmp: &mut [f64],
+    x: &mut [T],
+    u0: &[T],
+    um: &[T],
+    u1: &[T],
+    k1: &mut [T],
+    k2: &mut [T],
+    k3: &mut [T],
+    k4: &mut [T],
+    tmp: &mut [T],
 ) {
     let n = x.len();
     let hh = 0.5 * h;
     let tm = t + hh;
     model.derivatives(t, x, u0, k1);
     for i in 0..n {
-        tmp[i] = x[i] + hh * k1[i];
+        tmp[i] = x[i] + k1[i] * hh;
     }
     model.derivatives(tm, tmp, um, k2);
     for i in 0..n {
-        tmp[i] = x[i] + hh * k2[i];
+        tmp[i] = x[i] + k2[i] * hh;
     }
     model.derivatives(tm, tmp, um, k3);
     for i in 0..n {
-        tmp[i] = x[i] + h * k3[i];
+        tmp[i] = x[i] + k3[i] * h;
     }
     model.derivatives(t + h, tmp, u1, k4);
     let h6 = h / 6.0;
     for i in 0..n {
-        x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        x[i] += (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * h6;
     }
 }
 
@@ -162,9 +167,12 @@ impl crate::sim::Rk4 {
     /// `k1 = f(t, x, u0)`, `k2 = f(t + h/2, x + h/2 k1, um)`, `k3 = f(t + h/2, x + h/2 k2, um)`,
     /// `k4 = f(t + h, x + h k3, u1)` — `f` is called exactly 4 times.
     ///
-    /// The building block of every run of [`Rk4`](crate::sim::Rk4), public for code that steps
-    /// a model itself (e.g. feeding delayed inputs from a history buffer). It does not check
-    /// that the new state is finite.
+    /// The building block of every nonlinear run of [`Rk4`](crate::sim::Rk4) (with `f64`, the
+    /// same operations in the same order, so stepping by hand on the run's grid —
+    /// `t_k = `[`Grid::time`](crate::sim::Grid::time)`(k)`, `h = `[`Grid::dt`](crate::sim::Grid::dt)
+    /// — reproduces a run bit for bit), public for code that steps a model itself (e.g.
+    /// feeding delayed inputs from a history buffer) and generic over [`Scalar`] so a step can
+    /// be differentiated with dual numbers. It does not check that the new state is finite.
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] if `x`, `work` or an input slice does not fit the model.
@@ -187,15 +195,15 @@ impl crate::sim::Rk4 {
     /// # Ok::<(), dynsys::Error>(())
     /// ```
     #[allow(clippy::too_many_arguments)]
-    pub fn step_dynamics<D: Dynamics + ?Sized>(
+    pub fn step_dynamics<D: Dynamics + ?Sized, T: Scalar>(
         model: &D,
         t: f64,
         h: f64,
-        x: &mut [f64],
-        u0: &[f64],
-        um: &[f64],
-        u1: &[f64],
-        work: &mut Rk4Work,
+        x: &mut [T],
+        u0: &[T],
+        um: &[T],
+        u1: &[T],
+        work: &mut Rk4Work<T>,
     ) -> Result<()> {
         let (n, m) = (model.n_states(), model.n_inputs());
         for (what, len, want) in [
