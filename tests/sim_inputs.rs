@@ -250,3 +250,43 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn signals_never_panic_on_slices_of_another_length() {
+    let mut empty: [f64; 0] = [];
+    let mut long = [9.0; 5];
+    let sampled = Sampled::new(vec![0.0, 1.0], vec![1.0, 2.0], Hold::Linear).unwrap();
+    let signals: Vec<Box<dyn Input>> = vec![
+        Box::new(Step::unit()),
+        Box::new(Ramp {
+            slope: 1.0,
+            start: 0.0,
+        }),
+        Box::new(Sine {
+            amplitude: 1.0,
+            omega: 1.0,
+            phase: 0.0,
+        }),
+        Box::new(Pulse {
+            amplitude: 1.0,
+            start: 0.0,
+            width: 1.0,
+        }),
+        Box::new(Constant(vec![1.0, 2.0])),
+        Box::new(sampled),
+        Box::new(|t: f64| t),
+        Box::new(
+            Inputs::new()
+                .with(Step::unit())
+                .with(Constant(vec![3.0, 4.0])),
+        ),
+        Box::new((Step::unit(), Constant(vec![2.0, 3.0]))),
+        Box::new((Step::unit(), Step::unit(), Step::unit())),
+    ];
+    for s in &signals {
+        s.eval(0.5, &mut empty);
+        s.eval(0.5, &mut long);
+    }
+    // the last signal (three unit steps) wrote its three values, the rest is from earlier ones
+    assert_eq!(&long[..3], &[1.0, 1.0, 1.0]);
+}

@@ -18,7 +18,8 @@ use crate::error::{Error, Result};
 pub trait Input {
     /// Number of values written (must equal the model's number of inputs).
     fn n_inputs(&self) -> usize;
-    /// Writes `u(t)`; `u.len() == self.n_inputs()`.
+    /// Writes `u(t)` into `u`, whose length the simulator makes `self.n_inputs()`. The
+    /// signals of this module write what fits into a slice of another length and never panic.
     fn eval(&self, t: f64, u: &mut [f64]);
 }
 
@@ -28,7 +29,9 @@ impl<F: Fn(f64) -> f64> Input for F {
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
-        u[0] = self(t);
+        if let Some(v) = u.first_mut() {
+            *v = self(t);
+        }
     }
 }
 
@@ -72,7 +75,9 @@ impl Input for Step {
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
-        u[0] = if t >= self.start { self.amplitude } else { 0.0 };
+        if let Some(v) = u.first_mut() {
+            *v = if t >= self.start { self.amplitude } else { 0.0 };
+        }
     }
 }
 
@@ -91,11 +96,13 @@ impl Input for Ramp {
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
-        u[0] = if t >= self.start {
-            self.slope * (t - self.start)
-        } else {
-            0.0
-        };
+        if let Some(v) = u.first_mut() {
+            *v = if t >= self.start {
+                self.slope * (t - self.start)
+            } else {
+                0.0
+            };
+        }
     }
 }
 
@@ -116,7 +123,9 @@ impl Input for Sine {
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
-        u[0] = self.amplitude * (self.omega * t + self.phase).sin();
+        if let Some(v) = u.first_mut() {
+            *v = self.amplitude * (self.omega * t + self.phase).sin();
+        }
     }
 }
 
@@ -137,11 +146,13 @@ impl Input for Pulse {
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
-        u[0] = if t >= self.start && t < self.start + self.width {
-            self.amplitude
-        } else {
-            0.0
-        };
+        if let Some(v) = u.first_mut() {
+            *v = if t >= self.start && t < self.start + self.width {
+                self.amplitude
+            } else {
+                0.0
+            };
+        }
     }
 }
 
@@ -155,7 +166,9 @@ impl Input for Constant {
     }
     #[inline(always)]
     fn eval(&self, _t: f64, u: &mut [f64]) {
-        u.copy_from_slice(&self.0);
+        for (v, c) in u.iter_mut().zip(&self.0) {
+            *v = *c;
+        }
     }
 }
 
@@ -327,7 +340,9 @@ impl Input for Inputs {
         let mut at = 0;
         for p in &self.parts {
             let k = p.n_inputs();
-            p.eval(t, &mut u[at..at + k]);
+            if let Some(part) = u.get_mut(at..at + k) {
+                p.eval(t, part);
+            }
             at += k;
         }
     }
@@ -339,7 +354,7 @@ impl<A: Input, B: Input> Input for (A, B) {
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
-        let (a, b) = u.split_at_mut(self.0.n_inputs());
+        let (a, b) = u.split_at_mut(self.0.n_inputs().min(u.len()));
         self.0.eval(t, a);
         self.1.eval(t, b);
     }
@@ -351,8 +366,8 @@ impl<A: Input, B: Input, C: Input> Input for (A, B, C) {
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
-        let (a, rest) = u.split_at_mut(self.0.n_inputs());
-        let (b, c) = rest.split_at_mut(self.1.n_inputs());
+        let (a, rest) = u.split_at_mut(self.0.n_inputs().min(u.len()));
+        let (b, c) = rest.split_at_mut(self.1.n_inputs().min(rest.len()));
         self.0.eval(t, a);
         self.1.eval(t, b);
         self.2.eval(t, c);
