@@ -72,3 +72,21 @@ fn batch_results_are_in_order_and_equal_to_single_runs() {
         assert!((r.unwrap() - a * unit).abs() <= 1e-12 * (1.0 + unit.abs() * a));
     }
 }
+
+#[cfg(feature = "serde")]
+#[test]
+fn responses_serialize_round_trip() {
+    let r = Rk4::new(1e-4)
+        .unwrap()
+        .step(&sim_util::dc_motor(), 0.01)
+        .unwrap();
+    let text = serde_json::to_string(&r).unwrap();
+    let back: Response = serde_json::from_str(&text).unwrap();
+    // serde_json's default float parsing may be one ulp off
+    assert_eq!(back.n_samples(), r.n_samples());
+    for i in 0..3 {
+        for (a, b) in back.state(i).iter().zip(r.state(i)) {
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON * b.abs());
+        }
+    }
+}

@@ -61,6 +61,7 @@ use crate::ss::StateSpace;
 /// The time grid of a run: `n_steps` steps of `dt` from `t0`, `t_k = t0 + k·dt`,
 /// `dt = (t_end − t0) / n_steps`, the last sample exactly `t_end`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Grid {
     /// Start time.
     pub t0: f64,

@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 /// # Ok::<(), dynsys::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Response {
     t: Vec<f64>,
     /// signal-major: state i occupies `x[i * n_samples .. (i + 1) * n_samples]`
