@@ -52,6 +52,7 @@ fn fast_path_equals_plain_rk4() {
             let fast = DVector::from_fn(n, |i, _| *r.state(i).last().unwrap());
             let plain = plain_rk4(&ss, &u, &x0, h, steps);
             let e = rel(&fast, &plain);
+            println!("n={n} m={m} p={p} steps={steps}: rel diff {e:e}");
             assert!(e <= tol, "n={n} m={m} p={p} steps={steps}: rel diff {e:e}");
             // outputs are C x + D u at the last sample
             let y = ss.c() * &plain + ss.d() * u(t_end);
