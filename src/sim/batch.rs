@@ -89,8 +89,15 @@ impl Rk4 {
         R: Send,
         F: Fn(&Response) -> R + Sync,
     {
+        // at most ~4 jobs a thread, so few responses are made (each first run of one pays
+        // for fresh pages) and the load still balances
+        let min_len = models
+            .len()
+            .div_ceil(4 * rayon::current_num_threads())
+            .max(1);
         models
             .par_iter()
+            .with_min_len(min_len)
             .map_init(Response::default, |r, m| {
                 self.simulate_into(m, input, x0, t_end, r)
                     .map(|()| summary(r))
