@@ -15,6 +15,7 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
+//! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //!
 //! ## A taste
@@ -34,6 +35,7 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod delay;
 pub mod error;
 pub mod poly;
 pub mod sim;

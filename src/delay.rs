@@ -1,0 +1,1435 @@
+//! Transport delay `e^{−Td s}` (4-218 … 4-224): rational approximations, the choice of their
+//! order, delayed LTI models and their exact simulation.
+//!
+//! * [`transport_lag`]: `Td = d / v` for a measuring point at distance `d` downstream in a flow
+//!   of speed `v` (4-218) — the mixing tank and the steel-rolling thickness loop of Fig. 4-73.
+//! * [`pade`], [`pade_with_degrees`]: Padé approximations of any degrees, (4-224) is `pade(td, 1)`;
+//!   [`pade_state_space`]: a balanced realisation (a cascade of all-pass sections) that stays
+//!   well conditioned at high order, where the companion form does not.
+//! * [`maclaurin`], [`maclaurin_reciprocal`]: the truncated series (4-222) and its reciprocal
+//!   form (4-223), any order.
+//! * [`phase_error`], [`pade_phase_error`], [`pade_order_for_phase`]: how far an approximation's
+//!   phase is from the delay's `−ωTd`, and the lowest Padé order that keeps it within a bound.
+//! * [`DelayedSystem`]: `G(s)` with an input and/or output delay; [`DelayedLoop`]: a loop
+//!   `u = r − y(t − Td)` closed around a delay. Both simulate *exactly* with [`Rk4`]
+//!   ([`Rk4::simulate_delayed`], [`Rk4::simulate_delay_loop`]): the delayed signal is read from
+//!   the stored history with a cubic Hermite interpolant (error `O(h⁴)`, the order of RK4), the
+//!   loop by the method of steps; their `approximate(order)` gives a plain [`StateSpace`].
+//!
+//! ```
+//! use dynsys::delay;
+//! let p = delay::pade(0.2, 1)?;                        // (1 − 0.1 s) / (1 + 0.1 s)  (4-224)
+//! assert_eq!(p.num().coeffs(), &[-1.0, 10.0]);          // normalised: monic den, P(0) = 1
+//! assert_eq!(p.den().coeffs(), &[1.0, 10.0]);
+//! let n = delay::pade_order_for_phase(0.2, 10.0, 1e-3)?; // phase within 1 mrad up to 10 rad/s
+//! assert!(delay::pade_phase_error(0.2, n, 10.0)?.abs() <= 1e-3);
+//! # Ok::<(), dynsys::Error>(())
+//! ```
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::error::{Error, Result, check_non_negative, check_positive};
+use crate::poly::Poly;
+use crate::sim::{Input, Rk4};
+use crate::ss::StateSpace;
+use crate::tf::TransferFunction;
+
+/// The highest Padé order [`pade_order_for_phase`] tries.
+pub const MAX_SEARCH_ORDER: usize = 30;
+
+// ---------------------------------------------------------------------------------------------
+// transport lag (4-218)
+
+/// Transport lag `Td = d / v` (s) of a measuring point at distance `d` downstream in a flow (or
+/// on a belt, or along a rolled strip) moving at speed `v` (4-218).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a negative or non-finite `d`, a non-positive or non-finite
+/// `v`, or a quotient that overflows.
+///
+/// ```
+/// // mixing tank: the concentration is measured 20 in downstream of a flow of 4 in/s
+/// assert_eq!(dynsys::delay::transport_lag(20.0, 4.0)?, 5.0);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn transport_lag(d: f64, v: f64) -> Result<f64> {
+    check_non_negative("distance d", d)?;
+    check_positive("speed v", v)?;
+    let td = d / v;
+    if !td.is_finite() {
+        return Err(Error::InvalidParameter {
+            name: "distance d".into(),
+            value: d,
+            reason: format!("d / v overflows for v = {v}"),
+        });
+    }
+    Ok(td)
+}
+
+fn check_delay(name: &str, td: f64) -> Result<()> {
+    check_non_negative(name, td)
+}
+
+// ---------------------------------------------------------------------------------------------
+// double-double arithmetic (about 106 bits), for coefficients and roots that are rounded once
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Dd {
+    hi: f64,
+    lo: f64,
+}
+
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+fn quick_two_sum(a: f64, b: f64) -> Dd {
+    let s = a + b;
+    Dd {
+        hi: s,
+        lo: b - (s - a),
+    }
+}
+
+impl Dd {
+    fn new(x: f64) -> Dd {
+        Dd { hi: x, lo: 0.0 }
+    }
+    fn add(self, o: Dd) -> Dd {
+        let (s, e) = two_sum(self.hi, o.hi);
+        quick_two_sum(s, e + self.lo + o.lo)
+    }
+    fn neg(self) -> Dd {
+        Dd {
+            hi: -self.hi,
+            lo: -self.lo,
+        }
+    }
+    fn sub(self, o: Dd) -> Dd {
+        self.add(o.neg())
+    }
+    fn mul_f(self, b: f64) -> Dd {
+        let p = self.hi * b;
+        let e = self.hi.mul_add(b, -p);
+        quick_two_sum(p, e + self.lo * b)
+    }
+    fn div_f(self, b: f64) -> Dd {
+        let q1 = self.hi / b;
+        let p = q1 * b;
+        let e = q1.mul_add(b, -p);
+        let (s, f) = two_sum(self.hi, -p);
+        let q2 = (s + (f - e + self.lo)) / b;
+        quick_two_sum(q1, q2)
+    }
+    fn to_f64(self) -> f64 {
+        self.hi + self.lo
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Padé approximation (4-224)
+
+fn check_degrees(num_deg: usize, den_deg: usize) -> Result<()> {
+    if num_deg > den_deg {
+        return Err(Error::InvalidParameter {
+            name: "numerator degree".into(),
+            value: num_deg as f64,
+            reason: format!(
+                "must not exceed the denominator degree {den_deg} (the approximation must be \
+                 proper)"
+            ),
+        });
+    }
+    if den_deg > (1 << 20) {
+        return Err(Error::InvalidParameter {
+            name: "denominator degree".into(),
+            value: den_deg as f64,
+            reason: "is beyond any usable Padé order (at most 2^20)".into(),
+        });
+    }
+    Ok(())
+}
+
+/// Padé coefficients in double-double, lowest power first, normalised so that the
+/// denominator is monic: `(num, den)` with `den[n] = 1` and `num[0] = den[0]`.
+///
+/// `D_n = 1`, `D_{k−1} = D_k · k (m+n−k+1) / ((n−k+1) T)` and
+/// `N_0 = D_0`, `N_{k+1} = −N_k · T (m−k) / ((k+1)(m+n−k))`: ratios of small integers
+/// (exact in f64), no factorials, each step rounded at about 2^−106.
+fn pade_dd(t: f64, m: usize, n: usize) -> (Vec<Dd>, Vec<Dd>) {
+    let mut den = vec![Dd::new(0.0); n + 1];
+    den[n] = Dd::new(1.0);
+    for k in (1..=n).rev() {
+        let up = (k as f64) * ((m + n - k + 1) as f64);
+        den[k - 1] = den[k].mul_f(up).div_f((n - k + 1) as f64).div_f(t);
+    }
+    let mut num = vec![Dd::new(0.0); m + 1];
+    num[0] = den[0];
+    for k in 0..m {
+        let down = ((k + 1) as f64) * ((m + n - k) as f64);
+        num[k + 1] = num[k].mul_f(t).mul_f((m - k) as f64).div_f(down).neg();
+    }
+    (num, den)
+}
+
+/// Padé approximation of `e^{−td s}` with equal numerator and denominator degree `n`;
+/// `pade(td, 1)` is the chapter's `(1 − Td s/2) / (1 + Td s/2)` (4-224).
+///
+/// Normalised as python-control's `pade`: the denominator is monic and `P(0) = 1`; `td = 0`
+/// gives the constant 1. With equal degrees `N(s) = D(−s)`, so `|P(jω)| = 1` (all-pass) and the
+/// right-half-plane zeros give the step response's small negative undershoot near `t = 0`.
+///
+/// # Errors
+/// As [`pade_with_degrees`].
+///
+/// ```
+/// let p = dynsys::delay::pade(1.0, 3)?;   // python-control: pade(1, 3)
+/// assert_eq!(p.num().coeffs(), &[-1.0, 12.0, -60.0, 120.0]);
+/// assert_eq!(p.den().coeffs(), &[1.0, 12.0, 60.0, 120.0]);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn pade(td: f64, n: usize) -> Result<TransferFunction> {
+    pade_with_degrees(td, n, n)
+}
+
+/// Padé approximation of `e^{−td s}` with numerator degree `num_deg` and denominator degree
+/// `den_deg` (highest power first, denominator monic, `P(0) = 1`).
+///
+/// Closed form, with `m = num_deg`, `n = den_deg`, in `z = td s`:
+/// `N(z) = Σ_k (−1)^k (m+n−k)! m! / ((m+n)! k! (m−k)!) z^k`,
+/// `D(z) = Σ_k (m+n−k)! n! / ((m+n)! k! (n−k)!) z^k`. The coefficients are computed from the
+/// ratios of consecutive ones in double-double arithmetic and rounded once, so each is within
+/// about half an ulp of the exact value (no factorials, any order until the coefficients
+/// themselves leave the range of `f64`).
+///
+/// The approximations with `den_deg − 2 <= num_deg <= den_deg` are stable at every order
+/// (Ehle's A-acceptability); `num_deg = 0` is the reciprocal Taylor form, stable only up to
+/// `den_deg = 4`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for `td` negative or not finite, for `num_deg > den_deg`, and
+/// when a coefficient overflows or underflows `f64` (about `td < 1e-13` or `td > 1e13` at
+/// order 20 — rescale time then).
+///
+/// ```
+/// let p = dynsys::delay::pade_with_degrees(1.0, 2, 3)?;   // python-control: pade(1, 3, 2)
+/// assert_eq!(p.num().coeffs(), &[3.0, -24.0, 60.0]);
+/// assert_eq!(p.den().coeffs(), &[1.0, 9.0, 36.0, 60.0]);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn pade_with_degrees(td: f64, num_deg: usize, den_deg: usize) -> Result<TransferFunction> {
+    check_delay("delay Td", td)?;
+    check_degrees(num_deg, den_deg)?;
+    if td == 0.0 || den_deg == 0 {
+        return Ok(TransferFunction::gain(1.0));
+    }
+    let (num, den) = pade_dd(td, num_deg, den_deg);
+    let to_vec = |c: &[Dd]| -> Vec<f64> { c.iter().rev().map(|v| v.to_f64()).collect() };
+    let (num, den) = (to_vec(&num), to_vec(&den));
+    for v in num.iter().chain(&den) {
+        if !v.is_finite() || v.abs() < f64::MIN_POSITIVE {
+            return Err(Error::InvalidParameter {
+                name: "delay Td".into(),
+                value: td,
+                reason: format!(
+                    "the ({num_deg}, {den_deg}) Padé coefficients overflow or underflow f64 at \
+                     this delay; rescale time"
+                ),
+            });
+        }
+    }
+    TransferFunction::new(&num, &den)
+}
+
+/// Roots of `Σ c_k z^k` (c lowest power first, double-double): companion eigenvalues polished
+/// by Newton steps whose residual is evaluated in double-double.
+fn roots_dd(c: &[Dd]) -> Result<Vec<Complex64>> {
+    let hi: Vec<f64> = c.iter().rev().map(|v| v.to_f64()).collect();
+    let mut roots = Poly::new(&hi)?.roots()?;
+    let dp = Poly::new(&hi)?.derivative();
+    for z in roots.iter_mut() {
+        if z.im < 0.0 {
+            continue;
+        }
+        for _ in 0..6 {
+            let (re, im) = horner_dd(c, *z);
+            let d = dp.eval_complex(*z);
+            if d.norm() == 0.0 {
+                break;
+            }
+            let step = Complex64::new(re, im) / d;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                break;
+            }
+            *z -= step;
+            if step.norm() <= 1e-17 * z.norm() {
+                break;
+            }
+        }
+        if z.im.abs() <= 1e-300 {
+            z.im = 0.0;
+        }
+    }
+    // conjugates mirror their polished partner (Poly::roots returns exact conjugate pairs)
+    let upper: Vec<Complex64> = roots.iter().copied().filter(|z| z.im > 0.0).collect();
+    let mut out: Vec<Complex64> = roots.iter().copied().filter(|z| z.im == 0.0).collect();
+    for z in upper {
+        out.push(z);
+        out.push(z.conj());
+    }
+    if out.len() != roots.len() {
+        return Ok(roots);
+    }
+    Ok(out)
+}
+
+/// `Σ c_k z^k` for c in double-double (lowest power first), z in f64, returned rounded.
+fn horner_dd(c: &[Dd], z: Complex64) -> (f64, f64) {
+    let (mut re, mut im) = (Dd::new(0.0), Dd::new(0.0));
+    for ck in c.iter().rev() {
+        let nre = re.mul_f(z.re).sub(im.mul_f(z.im)).add(*ck);
+        let nim = re.mul_f(z.im).add(im.mul_f(z.re));
+        re = nre;
+        im = nim;
+    }
+    (re.to_f64(), im.to_f64())
+}
+
+/// Zeros and poles of the `(m, n)` Padé approximation of `e^{−td s}`, accurate to a few ulp:
+/// computed for `td = 1` (the roots scale as `1 / td`) from the double-double coefficients.
+fn pade_roots(td: f64, m: usize, n: usize) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+    let (num, den) = pade_dd(1.0, m, n);
+    let scale = |r: Vec<Complex64>| -> Vec<Complex64> { r.into_iter().map(|z| z / td).collect() };
+    let poles = scale(roots_dd(&den)?);
+    let zeros = if m == n {
+        poles.iter().map(|p| -p).collect()
+    } else if m == 0 {
+        Vec::new()
+    } else {
+        scale(roots_dd(&num)?)
+    };
+    Ok((zeros, poles))
+}
+
+/// A realisation of the `(n, n)` Padé approximation of `e^{−td s}` that stays well conditioned
+/// at high order: a cascade of balanced first-order `(a − s)/(a + s)` and second-order
+/// `(s² − b s + c)/(s² + b s + c)` all-pass sections built from the accurately computed poles.
+///
+/// Each section satisfies `A + Aᵀ = −B Bᵀ`, `C = −D Bᵀ`, `D = ±1`, and so does their series
+/// connection: both Gramians are the identity (the realisation is balanced, every Hankel
+/// singular value is 1, as for any all-pass), the entries of A are of the size of the poles
+/// (`≈ 2n / td`), and `D = (−1)^n`. The companion form of the same transfer function has
+/// entries up to `(2n)!/n!/td^n` (3·10²⁹ at n = 20, td = 1) and loses the all-pass property to
+/// rounding. `td = 0` or `n = 0` gives the static gain 1.
+///
+/// # Errors
+/// As [`pade`]; [`Error::NotConverged`] if the root computation fails.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// let p = dynsys::delay::pade_state_space(0.5, 4)?;
+/// let (a, b) = (p.a(), p.b());
+/// let gram = a + a.transpose() + b * b.transpose();      // A + Aᵀ + B Bᵀ = 0: Gramian = I
+/// assert!(gram.amax() < 1e-12 * a.amax());
+/// let want = dynsys::delay::pade(0.5, 4)?;
+/// let w = Complex64::new(0.0, 3.0);
+/// assert!((p.eval(w)[(0, 0)] - want.eval(w)).norm() < 1e-13);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn pade_state_space(td: f64, n: usize) -> Result<StateSpace> {
+    check_delay("delay Td", td)?;
+    check_degrees(n, n)?;
+    if td == 0.0 || n == 0 {
+        return StateSpace::from_gain(DMatrix::from_element(1, 1, 1.0));
+    }
+    // the coefficients must exist in f64 for the approximation to be meaningful
+    pade(td, n)?;
+    let (_, poles) = pade_roots(td, n, n)?;
+    let mut sys: Option<StateSpace> = None;
+    for p in poles.iter().filter(|p| p.im >= 0.0) {
+        let sec = if p.im == 0.0 {
+            let a = -p.re;
+            let r = (2.0 * a).sqrt();
+            StateSpace::new(
+                DMatrix::from_element(1, 1, -a),
+                DMatrix::from_element(1, 1, r),
+                DMatrix::from_element(1, 1, r),
+                DMatrix::from_element(1, 1, -1.0),
+            )?
+        } else {
+            let b = -2.0 * p.re;
+            let c = p.norm();
+            let r = (2.0 * b).sqrt();
+            StateSpace::new(
+                DMatrix::from_row_slice(2, 2, &[-b, -c, c, 0.0]),
+                DMatrix::from_row_slice(2, 1, &[r, 0.0]),
+                DMatrix::from_row_slice(1, 2, &[-r, 0.0]),
+                DMatrix::from_element(1, 1, 1.0),
+            )?
+        };
+        sys = Some(match sys {
+            None => sec,
+            Some(s) => s.series(&sec)?,
+        });
+    }
+    sys.ok_or_else(|| Error::Invalid {
+        what: "Padé realisation: no poles found".into(),
+    })
+}
+
+/// Block-diagonal copy of a SISO model for `k` channels.
+fn diagonal_copies(g: &StateSpace, k: usize) -> Result<StateSpace> {
+    let n = g.n_states();
+    let mut a = DMatrix::zeros(n * k, n * k);
+    let mut b = DMatrix::zeros(n * k, k);
+    let mut c = DMatrix::zeros(k, n * k);
+    let mut d = DMatrix::zeros(k, k);
+    for i in 0..k {
+        a.view_mut((i * n, i * n), (n, n)).copy_from(g.a());
+        b.view_mut((i * n, i), (n, 1)).copy_from(g.b());
+        c.view_mut((i, i * n), (1, n)).copy_from(g.c());
+        d[(i, i)] = g.d()[(0, 0)];
+    }
+    StateSpace::new(a, b, c, d)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Maclaurin approximations (4-222), (4-223)
+
+fn series_coeffs(td: f64, order: usize, sign: f64) -> Vec<f64> {
+    // c_k = (sign td)^k / k!, highest power first
+    let mut c = vec![1.0; order + 1];
+    for k in 1..=order {
+        c[k] = c[k - 1] * sign * td / k as f64;
+    }
+    c.reverse();
+    c
+}
+
+/// The Maclaurin polynomial `1 − Td s + Td² s²/2 − … + (−Td s)^order / order!` of
+/// `e^{−Td s}`; order 2 is (4-222).
+///
+/// The result is an improper transfer function (denominator 1): a value you can evaluate and
+/// compare, but it has no state-space realisation ([`TransferFunction::to_state_space`] returns
+/// [`Error::Improper`] for `order ≥ 1`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a negative or non-finite `td`; [`Error::NonFinite`] if a
+/// coefficient overflows.
+///
+/// ```
+/// let p = dynsys::delay::maclaurin(2.0, 2)?;               // 1 − 2 s + 2 s²  (4-222)
+/// assert_eq!(p.num().coeffs(), &[2.0, -2.0, 1.0]);
+/// assert!(p.to_state_space().is_err());
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn maclaurin(td: f64, order: usize) -> Result<TransferFunction> {
+    check_delay("delay Td", td)?;
+    if td == 0.0 {
+        return Ok(TransferFunction::gain(1.0));
+    }
+    TransferFunction::new(&series_coeffs(td, order, -1.0), &[1.0])
+}
+
+/// The reciprocal Maclaurin approximation `1 / (1 + Td s + Td² s²/2 + … + (Td s)^order /
+/// order!)` of `e^{−Td s} = 1 / e^{Td s}`; order 2 is (4-223).
+///
+/// Strictly proper, but **stable only for `order ≤ 4`**: the partial sums of the exponential
+/// series have roots in the right half-plane from degree 5 on. Prefer [`pade`].
+///
+/// # Errors
+/// As [`maclaurin`].
+///
+/// ```
+/// let p = dynsys::delay::maclaurin_reciprocal(2.0, 2)?;    // 1 / (1 + 2 s + 2 s²)  (4-223)
+/// assert_eq!(p.den().coeffs(), &[2.0, 2.0, 1.0]);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn maclaurin_reciprocal(td: f64, order: usize) -> Result<TransferFunction> {
+    check_delay("delay Td", td)?;
+    if td == 0.0 {
+        return Ok(TransferFunction::gain(1.0));
+    }
+    TransferFunction::new(&[1.0], &series_coeffs(td, order, 1.0))
+}
+
+// ---------------------------------------------------------------------------------------------
+// phase error and the choice of order
+
+/// Continuous phase along `s = jω` from `ω = 0`: `arg G(0) + Σ_z arg(1 − jω/z) − Σ_p arg(1 −
+/// jω/p)` (each term is continuous in ω for roots off the imaginary axis); roots at the origin
+/// add `±π/2` each.
+fn phase_from_roots(k0: f64, zeros: &[Complex64], poles: &[Complex64], w: f64) -> f64 {
+    let jw = Complex64::new(0.0, w);
+    let mut ph = if k0 < 0.0 { std::f64::consts::PI } else { 0.0 };
+    for z in zeros {
+        if z.norm() == 0.0 {
+            ph += std::f64::consts::FRAC_PI_2;
+        } else {
+            ph += (1.0 - jw / z).arg();
+        }
+    }
+    for p in poles {
+        if p.norm() == 0.0 {
+            ph -= std::f64::consts::FRAC_PI_2;
+        } else {
+            ph -= (1.0 - jw / p).arg();
+        }
+    }
+    ph
+}
+
+/// The continuous (unwrapped) phase of `G(jω)` in rad, starting at `ω = 0` from the sign of
+/// the low-frequency gain (0 for a positive one).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a negative or non-finite `w`; as [`Poly::roots`]; the
+/// zero transfer function is an [`Error::Invalid`].
+pub fn unwrapped_phase(g: &TransferFunction, w: f64) -> Result<f64> {
+    check_non_negative("frequency w", w)?;
+    if g.num().is_zero() {
+        return Err(Error::Invalid {
+            what: "the zero transfer function has no phase".into(),
+        });
+    }
+    let zeros = if g.num().degree() == 0 {
+        Vec::new()
+    } else {
+        g.zeros()?
+    };
+    let poles = if g.den().degree() == 0 {
+        Vec::new()
+    } else {
+        g.poles()?
+    };
+    // low-frequency gain sign: lowest non-zero coefficients
+    let low = |p: &Poly| {
+        p.coeffs()
+            .iter()
+            .rev()
+            .find(|c| **c != 0.0)
+            .copied()
+            .unwrap_or(1.0)
+    };
+    Ok(phase_from_roots(
+        low(g.num()) / low(g.den()),
+        &zeros,
+        &poles,
+        w,
+    ))
+}
+
+/// Phase error (rad) of an approximation `g` of `e^{−td s}` at frequency `w`: the continuous
+/// phase of `g(jω)` minus the delay's `−ω td`. Positive when the approximation lags less than
+/// the delay (as the Padé approximations do at low frequency).
+///
+/// Uses the roots of `g` (computed in f64 from its coefficients); for Padé approximations of
+/// high order [`pade_phase_error`] is more accurate.
+///
+/// # Errors
+/// As [`unwrapped_phase`]; [`Error::InvalidParameter`] for a bad `td`.
+///
+/// ```
+/// use dynsys::delay;
+/// let (td, w) = (0.5, 1.0);
+/// // Padé(1): phase −2 atan(ω td / 2)
+/// let e = delay::phase_error(&delay::pade(td, 1)?, td, w)?;
+/// assert!((e - (w * td - 2.0 * (w * td / 2.0).atan())).abs() < 1e-15);
+/// // the reciprocal Maclaurin form of the same order is worse
+/// assert!(delay::phase_error(&delay::maclaurin_reciprocal(td, 1)?, td, w)? > e);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn phase_error(g: &TransferFunction, td: f64, w: f64) -> Result<f64> {
+    check_delay("delay Td", td)?;
+    Ok(unwrapped_phase(g, w)? + w * td)
+}
+
+/// Phase error (rad) of the `(n, n)` Padé approximation of `e^{−td s}` at `w`: its phase
+/// `−2 Σ_p arg(1 − jω/p)` (an all-pass: zeros mirror the poles) plus `ω td`, from poles
+/// accurate to a few ulp, so errors down to about `1e-15 · n` are resolved.
+///
+/// For small `ω td` it behaves like `(n!)² / ((2n)! (2n+1)!) (ω td)^{2n+1}`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a negative or non-finite `td` or `w`, or as [`pade`].
+pub fn pade_phase_error(td: f64, n: usize, w: f64) -> Result<f64> {
+    check_delay("delay Td", td)?;
+    check_non_negative("frequency w", w)?;
+    check_degrees(n, n)?;
+    if td == 0.0 || n == 0 {
+        return Ok(w * td);
+    }
+    pade(td, n)?;
+    let (zeros, poles) = pade_roots(td, n, n)?;
+    Ok(phase_from_roots(1.0, &zeros, &poles, w) + w * td)
+}
+
+/// The lowest Padé order `n` (equal degrees) whose phase error stays within `max_error` rad for
+/// every frequency up to `w_max` (checked on 128 evenly spaced frequencies in `(0, w_max]`).
+/// Returns 0 when no approximation is needed (`td = 0` or `w_max = 0`).
+///
+/// A common rule of thumb is `ω td ≤ n`-ish for a few degrees of phase; this function answers
+/// for the bound you give.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a negative or non-finite `td` or `w_max`, or a non-positive
+/// or non-finite `max_error`; [`Error::NotConverged`] if no order up to
+/// [`MAX_SEARCH_ORDER`] is good enough (its residual is the best error found).
+///
+/// ```
+/// let n = dynsys::delay::pade_order_for_phase(1.0, 2.0, 0.01)?;
+/// assert_eq!(n, 3);     // at ω td = 2 Padé(1) is 0.43 rad off, Padé(2) 0.034 rad
+/// assert!(dynsys::delay::pade_phase_error(1.0, 2, 2.0)? > 0.01);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn pade_order_for_phase(td: f64, w_max: f64, max_error: f64) -> Result<usize> {
+    check_delay("delay Td", td)?;
+    check_non_negative("frequency w_max", w_max)?;
+    check_positive("phase error bound", max_error)?;
+    if td == 0.0 || w_max == 0.0 {
+        return Ok(0);
+    }
+    let mut best = f64::INFINITY;
+    for n in 1..=MAX_SEARCH_ORDER {
+        if pade(td, n).is_err() {
+            break;
+        }
+        let (zeros, poles) = pade_roots(td, n, n)?;
+        let mut worst: f64 = 0.0;
+        for i in 1..=128 {
+            let w = w_max * (i as f64 / 128.0);
+            let e = (phase_from_roots(1.0, &zeros, &poles, w) + w * td).abs();
+            worst = worst.max(e);
+        }
+        if worst <= max_error {
+            return Ok(n);
+        }
+        best = best.min(worst);
+    }
+    Err(Error::NotConverged {
+        what: format!(
+            "search for a Padé order with phase error <= {max_error} rad up to {w_max} rad/s \
+             (td = {td})"
+        ),
+        iterations: MAX_SEARCH_ORDER,
+        residual: best,
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// delayed LTI models and their exact simulation
+
+/// An LTI model with a delay at its inputs and/or its outputs:
+/// `y(t) = (G u)(t − Ti − To)` in transfer-function terms, `G(s) e^{−(Ti + To) s}`.
+///
+/// In the time domain the model's state is driven by `u(t − Ti)` and the output seen is
+/// `y(t − To)`; before the run the input is taken as 0 and the model as resting at its initial
+/// state (`y = C x0` before `t = To`). With a non-zero `x0` the two placements differ: an
+/// input delay lets the free response through at once, an output delay holds the output at
+/// `C x0` until `To`.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use dynsys::delay::DelayedSystem;
+/// // mixing tank: first-order mixing (tau = 2 s) seen 5 s later at the measuring point
+/// let g = TransferFunction::new(&[1.0], &[2.0, 1.0])?;
+/// let sys = DelayedSystem::from_transfer_function(&g, 0.0, dynsys::delay::transport_lag(20.0, 4.0)?)?;
+/// let r = Rk4::new(0.01)?.step_delayed(&sys, 10.0)?;
+/// let y = r.output(0);
+/// assert_eq!(y[499], 0.0);                                  // t = 4.99 s: nothing yet
+/// let want = 1.0 - (-(10.0 - 5.0) / 2.0f64).exp();        // t = 10 s
+/// assert!((y[1000] - want).abs() < 1e-9);
+/// let approx = sys.approximate(3)?;                         // G · Padé(3), a plain StateSpace
+/// assert_eq!(approx.n_states(), 4);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct DelayedSystem {
+    model: StateSpace,
+    input_delay: f64,
+    output_delay: f64,
+}
+
+impl DelayedSystem {
+    /// `model` with a delay `input_delay` on every input and `output_delay` on every output (s).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the delay that is negative or not finite.
+    pub fn new(model: StateSpace, input_delay: f64, output_delay: f64) -> Result<DelayedSystem> {
+        check_delay("input delay", input_delay)?;
+        check_delay("output delay", output_delay)?;
+        Ok(DelayedSystem {
+            model,
+            input_delay,
+            output_delay,
+        })
+    }
+
+    /// `G(s)` (a proper transfer function) with input and output delays.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); [`Error::Improper`] for an improper `g`.
+    pub fn from_transfer_function(
+        g: &TransferFunction,
+        input_delay: f64,
+        output_delay: f64,
+    ) -> Result<DelayedSystem> {
+        DelayedSystem::new(g.to_state_space()?, input_delay, output_delay)
+    }
+
+    /// The undelayed model `G`.
+    pub fn model(&self) -> &StateSpace {
+        &self.model
+    }
+    /// Delay at the inputs (s).
+    pub fn input_delay(&self) -> f64 {
+        self.input_delay
+    }
+    /// Delay at the outputs (s).
+    pub fn output_delay(&self) -> f64 {
+        self.output_delay
+    }
+    /// Total delay `Ti + To` between an input and an output (s).
+    pub fn total_delay(&self) -> f64 {
+        self.input_delay + self.output_delay
+    }
+
+    /// `G(s) e^{−(Ti + To) s}` at a complex `s` (p×m).
+    pub fn eval(&self, s: Complex64) -> DMatrix<Complex64> {
+        let k = (-s * self.total_delay()).exp();
+        self.model.eval(s).map(|g| g * k)
+    }
+
+    /// A delay-free approximation: `Padé(order)` on every delayed input and output (the
+    /// balanced realisation of [`pade_state_space`]) in series with the model; inputs' Padé
+    /// states first, then the model's, then the outputs'.
+    ///
+    /// # Errors
+    /// As [`pade_state_space`].
+    pub fn approximate(&self, order: usize) -> Result<StateSpace> {
+        let mut sys = self.model.clone();
+        if self.input_delay > 0.0 && order > 0 {
+            let p = pade_state_space(self.input_delay, order)?;
+            sys = diagonal_copies(&p, self.model.n_inputs())?.series(&sys)?;
+        }
+        if self.output_delay > 0.0 && order > 0 {
+            let p = pade_state_space(self.output_delay, order)?;
+            sys = sys.series(&diagonal_copies(&p, self.model.n_outputs())?)?;
+        }
+        Ok(sys)
+    }
+}
+
+/// A unity negative-feedback loop with a delay in it: `dx/dt = A x + B u`, `y = C x`,
+/// `u(t) = r(t) − y(t − Td)` — the measured value of the chapter's mixing tank or thickness
+/// gauge (Fig. 4-73), `b(t) = y(t − Td)` (4-219), fed back to a controller that is part of the
+/// forward model (e.g. `plant · controller`).
+///
+/// The forward model must be square (as many outputs as inputs) and strictly proper (`D = 0`).
+/// Before `t = 0` the loop rests at its initial state: `y(τ) = C x0` for `τ < 0`. With the
+/// delay at the plant input instead (`y = G e^{−Td s}(r − y)`), the response from rest is the
+/// same shifted by `Td`.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use dynsys::delay::DelayedLoop;
+/// // plant 1/(s + 1) with gain 0.5, delay 1 s, unity feedback
+/// let g = TransferFunction::new(&[0.5], &[1.0, 1.0])?;
+/// let lp = DelayedLoop::from_transfer_function(&g, 1.0)?;
+/// let r = Rk4::new(0.01)?.step_delay_loop(&lp, 2.0)?;
+/// // method of steps by hand on [1, 2]: y = K(1−K) + (K²(t−1) + K(K − e^{−1})) e^{−(t−1)}
+/// let k: f64 = 0.5;
+/// let want = k * (1.0 - k) + (k * k + k * (k - (-1.0f64).exp())) * (-1.0f64).exp();
+/// assert!((r.output(0)[200] - want).abs() < 1e-10);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct DelayedLoop {
+    forward: StateSpace,
+    delay: f64,
+}
+
+impl DelayedLoop {
+    /// The loop `u = r − y(t − delay)` around `forward`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a negative or non-finite delay;
+    /// [`Error::DimensionMismatch`] if `forward` is not square or has no inputs;
+    /// [`Error::Invalid`] if its `D` is not zero.
+    pub fn new(forward: StateSpace, delay: f64) -> Result<DelayedLoop> {
+        check_delay("loop delay Td", delay)?;
+        if forward.n_inputs() != forward.n_outputs() || forward.n_inputs() == 0 {
+            return Err(Error::DimensionMismatch {
+                what: "forward model of a unity-feedback loop (outputs must equal inputs)".into(),
+                expected: (forward.n_inputs().max(1), forward.n_inputs().max(1)),
+                found: (forward.n_outputs(), forward.n_inputs()),
+            });
+        }
+        if let Some(i) = forward.d().iter().position(|v| *v != 0.0) {
+            return Err(Error::Invalid {
+                what: format!(
+                    "forward model of a delayed loop must be strictly proper: D has {} at \
+                     (column-major) index {i}",
+                    forward.d()[i]
+                ),
+            });
+        }
+        Ok(DelayedLoop { forward, delay })
+    }
+
+    /// The loop around a strictly proper transfer function `L(s)` (plant · controller).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); [`Error::Improper`] for an improper `l`.
+    pub fn from_transfer_function(l: &TransferFunction, delay: f64) -> Result<DelayedLoop> {
+        DelayedLoop::new(l.to_state_space()?, delay)
+    }
+
+    /// The forward model.
+    pub fn forward(&self) -> &StateSpace {
+        &self.forward
+    }
+    /// The loop delay Td (s).
+    pub fn delay(&self) -> f64 {
+        self.delay
+    }
+
+    /// The closed loop with the delay replaced by `Padé(order)` (balanced realisation) in the
+    /// feedback path: `y = L / (1 + L P) r`. States: the forward model's, then the Padé's.
+    ///
+    /// # Errors
+    /// As [`pade_state_space`] and [`StateSpace::feedback`].
+    pub fn approximate(&self, order: usize) -> Result<StateSpace> {
+        let p = pade_state_space(self.delay, order)?;
+        self.forward
+            .feedback(&diagonal_copies(&p, self.forward.n_outputs())?)
+    }
+}
+
+/// Times, states and outputs of an exact-delay run ([`Rk4::simulate_delayed`],
+/// [`Rk4::simulate_delay_loop`]), with the accessors of [`crate::sim::Response`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DelayedResponse {
+    t: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    n_states: usize,
+    n_outputs: usize,
+}
+
+impl DelayedResponse {
+    fn n(&self) -> usize {
+        self.t.len()
+    }
+    /// Sample times.
+    pub fn times(&self) -> &[f64] {
+        &self.t
+    }
+    /// Number of samples.
+    pub fn n_samples(&self) -> usize {
+        self.n()
+    }
+    /// Number of states recorded.
+    pub fn n_states(&self) -> usize {
+        self.n_states
+    }
+    /// Number of outputs recorded.
+    pub fn n_outputs(&self) -> usize {
+        self.n_outputs
+    }
+    /// State `i` over time (empty slice for a bad index).
+    pub fn state(&self, i: usize) -> &[f64] {
+        if i >= self.n_states {
+            return &[];
+        }
+        &self.x[i * self.n()..(i + 1) * self.n()]
+    }
+    /// Output `i` over time (empty slice for a bad index).
+    pub fn output(&self, i: usize) -> &[f64] {
+        if i >= self.n_outputs {
+            return &[];
+        }
+        &self.y[i * self.n()..(i + 1) * self.n()]
+    }
+}
+
+/// How a delay maps onto the grid: a whole number of steps (read at the nodes, bit for bit) or
+/// a general time (interpolated).
+#[derive(Debug, Clone, Copy)]
+enum Shift {
+    Steps(usize),
+    Time(f64),
+}
+
+/// A delay within `1e-9` steps of a whole number `J` of steps is taken as exactly `J` steps
+/// (the change is far below the interpolation error).
+fn shift_of(delay: f64, dt: f64) -> Shift {
+    if dt <= 0.0 {
+        return Shift::Time(delay);
+    }
+    let s = delay / dt;
+    let j = s.round();
+    if (s - j).abs() <= 1e-9 && j < (usize::MAX / 4) as f64 {
+        Shift::Steps(j as usize)
+    } else {
+        Shift::Time(delay)
+    }
+}
+
+/// Cubic Hermite on one step: values `y0, y1`, derivatives `d0, d1` (per unit time), step `dt`,
+/// position `theta` in [0, 1].
+fn hermite(y0: f64, y1: f64, d0: f64, d1: f64, dt: f64, theta: f64) -> f64 {
+    let t2 = theta * theta;
+    let om = 1.0 - theta;
+    let h00 = (1.0 + 2.0 * theta) * om * om;
+    let h10 = theta * om * om;
+    let h01 = t2 * (3.0 - 2.0 * theta);
+    let h11 = t2 * (theta - 1.0);
+    h00 * y0 + h01 * y1 + dt * (h10 * d0 + h11 * d1)
+}
+
+/// Where a delayed time falls: before the run, at a node, or inside step `j` at `theta`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum At {
+    Before,
+    Node(usize),
+    Inside(usize, f64),
+}
+
+/// `latest`: the newest node whose value is known (reads beyond it are clamped to it).
+fn locate(k: usize, frac: f64, shift: Shift, t_k: f64, dt: f64, latest: usize) -> At {
+    match shift {
+        Shift::Steps(j) => {
+            if k < j {
+                // a stage within the step before the first node counts as before the run
+                if k + 1 == j && frac >= 1.0 {
+                    return At::Node(0);
+                }
+                return At::Before;
+            }
+            let i = k - j;
+            if frac <= 0.0 {
+                At::Node(i)
+            } else if frac >= 1.0 {
+                At::Node(i + 1)
+            } else {
+                At::Inside(i, frac)
+            }
+        }
+        Shift::Time(d) => {
+            let tau = t_k + frac * dt - d;
+            if tau < 0.0 {
+                return At::Before;
+            }
+            let s = tau / dt;
+            let i = s.floor();
+            let idx = i as usize;
+            let theta = s - i;
+            if idx >= latest {
+                return At::Node(latest);
+            }
+            if theta == 0.0 {
+                At::Node(idx)
+            } else {
+                At::Inside(idx, theta)
+            }
+        }
+    }
+}
+
+/// Writes sample `k` of every signal (signal-major storage, `ns` samples per signal).
+fn store(dst: &mut [f64], ns: usize, k: usize, values: &[f64]) {
+    for (i, v) in values.iter().enumerate() {
+        dst[i * ns + k] = *v;
+    }
+}
+
+/// Row-major copy of a matrix.
+fn rows(m: &DMatrix<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
+}
+
+/// `out = M v` for a row-major `r × c` matrix M.
+fn matvec(m: &[f64], c: usize, v: &[f64], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = m[i * c..(i + 1) * c]
+            .iter()
+            .zip(v)
+            .map(|(a, b)| a * b)
+            .sum();
+    }
+}
+
+/// `out += M v`.
+fn matvec_add(m: &[f64], c: usize, v: &[f64], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o += m[i * c..(i + 1) * c]
+            .iter()
+            .zip(v)
+            .map(|(a, b)| a * b)
+            .sum::<f64>();
+    }
+}
+
+fn check_run_dims(n: usize, m: usize, input_len: usize, x0: &[f64]) -> Result<()> {
+    if input_len != m {
+        return Err(Error::DimensionMismatch {
+            what: "input signal (values per time must equal the model's inputs)".into(),
+            expected: (m, 1),
+            found: (input_len, 1),
+        });
+    }
+    if x0.len() != n {
+        return Err(Error::DimensionMismatch {
+            what: "initial state x0 (length must equal the model's states)".into(),
+            expected: (n, 1),
+            found: (x0.len(), 1),
+        });
+    }
+    crate::error::check_finite("initial state x0", x0)
+}
+
+/// Unit step on input 0 of a model with `m` inputs.
+struct UnitStepOn0(usize);
+
+impl Input for UnitStepOn0 {
+    fn n_inputs(&self) -> usize {
+        self.0
+    }
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        u.fill(0.0);
+        if t >= 0.0 && !u.is_empty() {
+            u[0] = 1.0;
+        }
+    }
+}
+
+/// A state trajectory on the grid with its model, read at any time by cubic Hermite
+/// interpolation (derivatives `A x + B u` with the input's one-sided values at the nodes).
+struct History<'a, I: Input + ?Sized> {
+    model: &'a StateSpace,
+    input: Option<&'a I>,
+    /// states, signal-major, `n_samples` per state
+    x: &'a [f64],
+    n_samples: usize,
+    /// value before the run
+    before: &'a [f64],
+}
+
+impl<I: Input + ?Sized> History<'_, I> {
+    fn node(&self, k: usize, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.x[i * self.n_samples + k];
+        }
+    }
+    /// derivative at node k, using the input at time `t` (a one-sided value)
+    fn deriv(&self, k: usize, t: f64, u: &mut [f64], xk: &mut [f64], out: &mut [f64]) {
+        self.node(k, xk);
+        out.fill(0.0);
+        for (i, o) in out.iter_mut().enumerate() {
+            for (j, xj) in xk.iter().enumerate() {
+                *o += self.model.a()[(i, j)] * xj;
+            }
+        }
+        if let Some(inp) = self.input {
+            inp.eval(t, u);
+            for (i, o) in out.iter_mut().enumerate() {
+                for (j, uj) in u.iter().enumerate() {
+                    *o += self.model.b()[(i, j)] * uj;
+                }
+            }
+        }
+    }
+}
+
+impl Rk4 {
+    /// Exact simulation of a delayed LTI model from `x0` at t = 0 to `t_end` under `input`.
+    ///
+    /// By linearity (RK4 is a linear map for LTI models) the state is the free response from
+    /// `x0` plus the forced response to `u`, each computed once with [`Rk4::simulate`] on the
+    /// run's grid and read back at the delayed times: `x(t) = x_free(t) + x_forced(t − Ti)`,
+    /// `y(t) = C x_free(t − To) + C x_forced(t − Ti − To) + D u(t − Ti − To)`. A delay that is
+    /// a whole number of steps reads the stored nodes (the delayed response is the undelayed
+    /// one shifted, to the bit); otherwise a cubic Hermite interpolant through the neighbouring
+    /// nodes and their derivatives is used (error `O(h⁴)`, RK4's order). Before the run the
+    /// input is 0 and the state `x0`; a delay longer than the run leaves the output at
+    /// `C x0`.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if the input or `x0` do not fit the model; as
+    /// [`Rk4::simulate`].
+    pub fn simulate_delayed<I: Input + ?Sized>(
+        &self,
+        sys: &DelayedSystem,
+        input: &I,
+        x0: &[f64],
+        t_end: f64,
+    ) -> Result<DelayedResponse> {
+        let g = &sys.model;
+        let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
+        check_run_dims(n, m, input.n_inputs(), x0)?;
+        let grid = self.grid(0.0, t_end)?;
+        let ns = grid.n_steps + 1;
+        let dt = grid.dt();
+        let zero_x = vec![0.0; n];
+        let forced = self.simulate(g, input, &zero_x, t_end)?;
+        let free_needed = x0.iter().any(|v| *v != 0.0);
+        let free = if free_needed {
+            Some(self.initial(g, x0, t_end)?)
+        } else {
+            None
+        };
+        let mut fx = Vec::with_capacity(n * ns);
+        for i in 0..n {
+            fx.extend_from_slice(forced.state(i));
+        }
+        let mut rx = Vec::new();
+        if let Some(fr) = &free {
+            rx.reserve(n * ns);
+            for i in 0..n {
+                rx.extend_from_slice(fr.state(i));
+            }
+        }
+        let h_forced = History {
+            model: g,
+            input: Some(input),
+            x: &fx,
+            n_samples: ns,
+            before: &zero_x,
+        };
+        let h_free: History<'_, I> = History {
+            model: g,
+            input: None,
+            x: &rx,
+            n_samples: ns,
+            before: x0,
+        };
+        let (ti, to) = (sys.input_delay, sys.output_delay);
+        let s_in = shift_of(ti, dt);
+        let s_out = shift_of(to, dt);
+        let s_tot = shift_of(ti + to, dt);
+        let mut resp = DelayedResponse {
+            t: Vec::with_capacity(ns),
+            x: vec![0.0; n * ns],
+            y: vec![0.0; p * ns],
+            n_states: n,
+            n_outputs: p,
+        };
+        let mut xa = vec![0.0; n];
+        let mut xb = vec![0.0; n];
+        let mut tmp = vec![0.0; n];
+        let mut ya = vec![0.0; p];
+        let mut u = vec![0.0; m];
+        let mut w = Work::new(n, m);
+        let c = rows(g.c());
+        let d = rows(g.d());
+        for k in 0..ns {
+            let t = grid.time(k);
+            resp.t.push(t);
+            // state: free(t) + forced(t − Ti)
+            read(
+                &h_forced,
+                &grid,
+                locate(k, 0.0, s_in, t, dt, grid.n_steps),
+                &mut xa,
+                &mut w,
+            );
+            if free_needed {
+                read(&h_free, &grid, At::Node(k), &mut tmp, &mut w);
+                for (a, b) in xa.iter_mut().zip(&tmp) {
+                    *a += b;
+                }
+            }
+            store(&mut resp.x, ns, k, &xa);
+            // output: C free(t − To) + C forced(t − Td) + D u(t − Td)
+            let at_tot = locate(k, 0.0, s_tot, t, dt, grid.n_steps);
+            read(&h_forced, &grid, at_tot, &mut xb, &mut w);
+            if free_needed {
+                read(
+                    &h_free,
+                    &grid,
+                    locate(k, 0.0, s_out, t, dt, grid.n_steps),
+                    &mut tmp,
+                    &mut w,
+                );
+                for (a, b) in xb.iter_mut().zip(&tmp) {
+                    *a += b;
+                }
+            }
+            matvec(&c, n, &xb, &mut ya);
+            match at_tot {
+                At::Before => u.fill(0.0),
+                At::Node(i) => input.eval(grid.time(i), &mut u),
+                At::Inside(..) => input.eval(t - (ti + to), &mut u),
+            }
+            matvec_add(&d, m, &u, &mut ya);
+            store(&mut resp.y, ns, k, &ya);
+        }
+        Ok(resp)
+    }
+
+    /// Unit-step response of a delayed model on input 0 from rest (see
+    /// [`simulate_delayed`](Self::simulate_delayed)).
+    ///
+    /// # Errors
+    /// As [`simulate_delayed`](Self::simulate_delayed); a model without inputs is a
+    /// [`Error::DimensionMismatch`].
+    pub fn step_delayed(&self, sys: &DelayedSystem, t_end: f64) -> Result<DelayedResponse> {
+        let m = sys.model.n_inputs();
+        if m == 0 {
+            return Err(Error::DimensionMismatch {
+                what: "step on input 0 of a model without inputs".into(),
+                expected: (1, 1),
+                found: (0, 1),
+            });
+        }
+        self.simulate_delayed(
+            sys,
+            &UnitStepOn0(m),
+            &vec![0.0; sys.model.n_states()],
+            t_end,
+        )
+    }
+
+    /// Exact simulation of a loop with a delay, [`DelayedLoop`], as a delay-differential
+    /// equation `dx/dt = A x + B (r(t) − C x(t − Td))` by the method of steps with RK4.
+    ///
+    /// Every stage of a step needs the output at `stage time − Td`, which lies in the past
+    /// when `h ≤ Td`: it is read from the stored history by a cubic Hermite interpolant through
+    /// the node values and their derivatives (`C dx/dt` at both ends of each step, the end one
+    /// with the input's left limit), so the global error stays `O(h⁴)` where the solution is
+    /// smooth within each step — as when `Td` is a whole number of steps and the reference
+    /// jumps only at nodes. The reference is sampled at `t` (right limit), `t + h/2` and just
+    /// below `t + h` (left limit), so a jump at a node is integrated exactly. `Td = 0` simulates
+    /// the ordinary closed loop.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] if the step exceeds a non-zero delay (`h > Td`);
+    /// [`Error::DimensionMismatch`] if `r` or `x0` do not fit; [`Error::Diverged`] if the state
+    /// stops being finite; bad times as [`Rk4::grid`].
+    pub fn simulate_delay_loop<I: Input + ?Sized>(
+        &self,
+        lp: &DelayedLoop,
+        r: &I,
+        x0: &[f64],
+        t_end: f64,
+    ) -> Result<DelayedResponse> {
+        let g = &lp.forward;
+        let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
+        check_run_dims(n, m, r.n_inputs(), x0)?;
+        let grid = self.grid(0.0, t_end)?;
+        let dt = grid.dt();
+        let td = lp.delay;
+        if td == 0.0 {
+            let ident = StateSpace::from_gain(DMatrix::identity(p, p))?;
+            let cl = g.feedback(&ident)?;
+            let rr = self.simulate(&cl, r, x0, t_end)?;
+            let mut resp = DelayedResponse {
+                t: rr.times().to_vec(),
+                x: Vec::new(),
+                y: Vec::new(),
+                n_states: n,
+                n_outputs: p,
+            };
+            for i in 0..n {
+                resp.x.extend_from_slice(rr.state(i));
+            }
+            for i in 0..p {
+                resp.y.extend_from_slice(rr.output(i));
+            }
+            return Ok(resp);
+        }
+        if dt > td {
+            return Err(Error::InvalidParameter {
+                name: "step size h".into(),
+                value: self.h(),
+                reason: format!(
+                    "must not exceed the loop delay Td = {td} (the method of steps reads the \
+                     past only)"
+                ),
+            });
+        }
+        let ns = grid.n_steps + 1;
+        let shift = shift_of(td, dt);
+        let a = rows(g.a());
+        let b = rows(g.b());
+        let c = rows(g.c());
+        let ca = rows(&(g.c() * g.a()));
+        let cb = rows(&(g.c() * g.b()));
+        let mut resp = DelayedResponse {
+            t: Vec::with_capacity(ns),
+            x: vec![0.0; n * ns],
+            y: vec![0.0; p * ns],
+            n_states: n,
+            n_outputs: p,
+        };
+        // derivative of y at the start (right) and end (left) of every step
+        let mut dy0 = vec![0.0; p * grid.n_steps.max(1)];
+        let mut dy1 = vec![0.0; p * grid.n_steps.max(1)];
+        let mut y_before = vec![0.0; p];
+        matvec(&c, n, x0, &mut y_before);
+        let mut x = x0.to_vec();
+        let mut y = vec![0.0; p];
+        let (mut u0, mut um, mut u1) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        let mut yd = vec![0.0; p];
+        let (mut k1, mut k2, mut k3, mut k4) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut tmp = vec![0.0; n];
+        let f = |x: &[f64], u: &[f64], dx: &mut [f64]| {
+            matvec(&a, n, x, dx);
+            matvec_add(&b, m, u, dx);
+        };
+        for k in 0..ns {
+            let t = grid.time(k);
+            resp.t.push(t);
+            matvec(&c, n, &x, &mut y);
+            store(&mut resp.x, ns, k, &x);
+            store(&mut resp.y, ns, k, &y);
+            if k + 1 == ns {
+                break;
+            }
+            let t1 = grid.time(k + 1);
+            let stage =
+                |frac: f64, t_in: f64, u: &mut [f64], yd: &mut [f64], resp: &DelayedResponse| {
+                    let at = locate(k, frac, shift, t, dt, k);
+                    delayed_output(at, resp, ns, &dy0, &dy1, &y_before, dt, yd);
+                    r.eval(t_in, u);
+                    for (ui, yi) in u.iter_mut().zip(yd.iter()) {
+                        *ui -= yi;
+                    }
+                };
+            stage(0.0, t, &mut u0, &mut yd, &resp);
+            stage(0.5, t + 0.5 * dt, &mut um, &mut yd, &resp);
+            stage(1.0, t1.next_down(), &mut u1, &mut yd, &resp);
+            f(&x, &u0, &mut k1);
+            for i in 0..n {
+                tmp[i] = x[i] + 0.5 * dt * k1[i];
+            }
+            f(&tmp, &um, &mut k2);
+            for i in 0..n {
+                tmp[i] = x[i] + 0.5 * dt * k2[i];
+            }
+            f(&tmp, &um, &mut k3);
+            for i in 0..n {
+                tmp[i] = x[i] + dt * k3[i];
+            }
+            f(&tmp, &u1, &mut k4);
+            // dy at the start of the step: C k1
+            matvec(&c, n, &k1, &mut dy0[k * p..(k + 1) * p]);
+            for i in 0..n {
+                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            if let Some(state) = x.iter().position(|v| !v.is_finite()) {
+                return Err(Error::Diverged {
+                    time: t1,
+                    step: k + 1,
+                    state,
+                });
+            }
+            // dy at the end of the step: C A x(t1) + C B u(t1−)
+            matvec(&ca, n, &x, &mut dy1[k * p..(k + 1) * p]);
+            matvec_add(&cb, m, &u1, &mut dy1[k * p..(k + 1) * p]);
+        }
+        Ok(resp)
+    }
+
+    /// Unit-step response of a delayed loop on input 0 from rest (see
+    /// [`simulate_delay_loop`](Self::simulate_delay_loop)).
+    ///
+    /// # Errors
+    /// As [`simulate_delay_loop`](Self::simulate_delay_loop).
+    pub fn step_delay_loop(&self, lp: &DelayedLoop, t_end: f64) -> Result<DelayedResponse> {
+        let m = lp.forward.n_inputs();
+        self.simulate_delay_loop(
+            lp,
+            &UnitStepOn0(m),
+            &vec![0.0; lp.forward.n_states()],
+            t_end,
+        )
+    }
+}
+
+/// The loop's output at a delayed time, from the history in `resp` (nodes), `dy0`/`dy1`
+/// (derivatives at both ends of each step) and the value before the run.
+#[allow(clippy::too_many_arguments)]
+fn delayed_output(
+    at: At,
+    resp: &DelayedResponse,
+    ns: usize,
+    dy0: &[f64],
+    dy1: &[f64],
+    before: &[f64],
+    dt: f64,
+    out: &mut [f64],
+) {
+    let p = out.len();
+    match at {
+        At::Before => out.copy_from_slice(before),
+        At::Node(i) => {
+            for (q, o) in out.iter_mut().enumerate() {
+                *o = resp.y[q * ns + i];
+            }
+        }
+        At::Inside(i, theta) => {
+            for (q, o) in out.iter_mut().enumerate() {
+                *o = hermite(
+                    resp.y[q * ns + i],
+                    resp.y[q * ns + i + 1],
+                    dy0[i * p + q],
+                    dy1[i * p + q],
+                    dt,
+                    theta,
+                );
+            }
+        }
+    }
+}
+
+/// Scratch space of [`read`].
+struct Work {
+    d0: Vec<f64>,
+    d1: Vec<f64>,
+    x1: Vec<f64>,
+    xk: Vec<f64>,
+    u: Vec<f64>,
+}
+
+impl Work {
+    fn new(n: usize, m: usize) -> Work {
+        Work {
+            d0: vec![0.0; n],
+            d1: vec![0.0; n],
+            x1: vec![0.0; n],
+            xk: vec![0.0; n],
+            u: vec![0.0; m],
+        }
+    }
+}
+
+/// The state of a history at a located time.
+fn read<I: Input + ?Sized>(
+    h: &History<'_, I>,
+    grid: &crate::sim::Grid,
+    at: At,
+    out: &mut [f64],
+    w: &mut Work,
+) {
+    match at {
+        At::Before => out.copy_from_slice(h.before),
+        At::Node(i) => h.node(i, out),
+        At::Inside(i, theta) => {
+            let dt = grid.dt();
+            let (t0, t1) = (grid.time(i), grid.time(i + 1));
+            h.deriv(i, t0, &mut w.u, &mut w.xk, &mut w.d0);
+            h.deriv(i + 1, t1.next_down(), &mut w.u, &mut w.xk, &mut w.d1);
+            h.node(i, out);
+            h.node(i + 1, &mut w.x1);
+            for (q, o) in out.iter_mut().enumerate() {
+                *o = hermite(*o, w.x1[q], w.d0[q], w.d1[q], dt, theta);
+            }
+        }
+    }
+}

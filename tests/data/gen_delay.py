@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""Reference data for tests/delay_pade.rs (writes tests/data/delay_pade.json).
+
+Two independent sources for the Padé approximation of exp(-T s), coefficients highest power
+first, normalised as python-control does (denominator monic, P(0) = 1):
+
+* "python_control": control.pade(T, den_deg, num_deg) from python-control (its float
+  recursion, Golub & van Loan Alg. 11.3.1), den_deg = 1..10, several num_deg, T over decades.
+* "exact": the closed form evaluated in exact rational arithmetic (fractions.Fraction) with T
+  taken as the exact binary value of the double, then rounded once to the nearest double
+  (float(Fraction) rounds correctly), den_deg = 1..20.
+
+Closed form, degrees (m, n) = (num_deg, den_deg), in z = T s:
+  N(z) = sum_k (-1)^k (m+n-k)! m! / ((m+n)! k! (m-k)!) z^k
+  D(z) = sum_k        (m+n-k)! n! / ((m+n)! k! (n-k)!) z^k
+Both polynomials are then divided by the leading coefficient of D (in s).
+
+Floats are written as repr strings so that the Rust side parses them correctly rounded.
+Run:  python3 tests/data/gen_delay.py   (from the crate root)
+"""
+import json
+import os
+from fractions import Fraction
+from math import factorial
+
+import control
+
+T_VALUES = [1e-3, 1.0 / 53.0, 0.1, 1.0, 7.3, 21.95, 100.0, 1e3]
+
+
+def exact_pade(T, m, n):
+    T = Fraction(T)
+    num = [Fraction((-1) ** k * factorial(m + n - k) * factorial(m),
+                    factorial(m + n) * factorial(k) * factorial(m - k)) * T ** k
+           for k in range(m + 1)]
+    den = [Fraction(factorial(m + n - k) * factorial(n),
+                    factorial(m + n) * factorial(k) * factorial(n - k)) * T ** k
+           for k in range(n + 1)]
+    lead = den[n]
+    num = [c / lead for c in num][::-1]  # highest power first
+    den = [c / lead for c in den][::-1]
+    return [float(c) for c in num], [float(c) for c in den]
+
+
+def main():
+    pc, ex = [], []
+    for T in T_VALUES:
+        for n in range(1, 11):
+            for m in sorted({n, n - 1, n // 2, 0}):
+                num, den = control.pade(T, n, m)
+                pc.append({"T": repr(T), "num_deg": m, "den_deg": n,
+                           "num": [repr(float(c)) for c in num],
+                           "den": [repr(float(c)) for c in den]})
+        for n in range(1, 21):
+            for m in sorted({n, n - 1, n // 2, 0}):
+                num, den = exact_pade(T, m, n)
+                ex.append({"T": repr(T), "num_deg": m, "den_deg": n,
+                           "num": [repr(c) for c in num],
+                           "den": [repr(c) for c in den]})
+    out = {
+        "generator": "tests/data/gen_delay.py",
+        "python_control_version": control.__version__,
+        "python_control": pc,
+        "exact": ex,
+    }
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "delay_pade.json")
+    with open(path, "w") as f:
+        json.dump(out, f, indent=0)
+        f.write("\n")
+    print(f"wrote {path}: {len(pc)} python-control cases, {len(ex)} exact cases")
+
+
+if __name__ == "__main__":
+    main()
