@@ -36,7 +36,7 @@ use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
 /// The highest Padé order [`pade_order_for_phase`] tries.
-pub const MAX_SEARCH_ORDER: usize = 30;
+pub const MAX_SEARCH_ORDER: usize = 25;
 
 // ---------------------------------------------------------------------------------------------
 // transport lag (4-218)
@@ -244,44 +244,88 @@ pub fn pade_with_degrees(td: f64, num_deg: usize, den_deg: usize) -> Result<Tran
     TransferFunction::new(&num, &den)
 }
 
-/// Roots of `Σ c_k z^k` (c lowest power first, double-double): companion eigenvalues polished
-/// by Newton steps whose residual is evaluated in double-double.
+/// Roots of `Σ c_k z^k` (c lowest power first, double-double) by the Aberth–Ehrlich
+/// simultaneous iteration, the residual evaluated in double-double: started from the
+/// companion eigenvalues (slightly rotated apart, so that no two coincide), it converges to
+/// roots accurate to a few ulp up to order 25 (where the f64 eigenvalues alone lose 7 digits
+/// at order 20); the double-double residual itself limits it beyond (about 1e-10 at order 30,
+/// still accepted; not at all by order 35, an error).
+///
+/// # Errors
+/// [`Error::NotConverged`] if the iteration does not settle on distinct roots that come in
+/// conjugate pairs.
 fn roots_dd(c: &[Dd]) -> Result<Vec<Complex64>> {
+    let n = c.len() - 1;
     let hi: Vec<f64> = c.iter().rev().map(|v| v.to_f64()).collect();
-    let mut roots = Poly::new(&hi)?.roots()?;
-    let dp = Poly::new(&hi)?.derivative();
-    for z in roots.iter_mut() {
-        if z.im < 0.0 {
-            continue;
+    let poly = Poly::new(&hi)?;
+    let dp = poly.derivative();
+    let scale = (hi[n] / hi[0]).abs().powf(1.0 / n as f64);
+    let mut z: Vec<Complex64> = match poly.roots() {
+        Ok(r) if r.len() == n && r.iter().all(|v| v.re.is_finite() && v.im.is_finite()) => r,
+        _ => (0..n)
+            .map(|k| {
+                Complex64::from_polar(
+                    scale,
+                    std::f64::consts::PI * (k as f64 + 0.5) / n as f64 + 0.5,
+                )
+            })
+            .collect(),
+    };
+    for (k, v) in z.iter_mut().enumerate() {
+        *v *= Complex64::from_polar(1.0, 1e-3 * (k as f64 + 1.0) / n as f64);
+    }
+    let mut iterations = 0;
+    let mut worst = f64::INFINITY;
+    while iterations < 500 {
+        iterations += 1;
+        worst = 0.0;
+        for i in 0..n {
+            let (re, im) = horner_dd(c, z[i]);
+            let d = dp.eval_complex(z[i]);
+            let ratio = Complex64::new(re, im) / d;
+            let mut sum = Complex64::new(0.0, 0.0);
+            for (j, zj) in z.iter().enumerate() {
+                if j != i {
+                    sum += 1.0 / (z[i] - zj);
+                }
+            }
+            let w = ratio / (1.0 - ratio * sum);
+            if w.re.is_finite() && w.im.is_finite() {
+                z[i] -= w;
+                worst = worst.max(w.norm() / z[i].norm());
+            }
         }
-        for _ in 0..6 {
-            let (re, im) = horner_dd(c, *z);
-            let d = dp.eval_complex(*z);
-            if d.norm() == 0.0 {
-                break;
-            }
-            let step = Complex64::new(re, im) / d;
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                break;
-            }
-            *z -= step;
-            if step.norm() <= 1e-17 * z.norm() {
-                break;
-            }
-        }
-        if z.im.abs() <= 1e-300 {
-            z.im = 0.0;
+        if worst <= 1e-17 {
+            break;
         }
     }
-    // conjugates mirror their polished partner (Poly::roots returns exact conjugate pairs)
-    let upper: Vec<Complex64> = roots.iter().copied().filter(|z| z.im > 0.0).collect();
-    let mut out: Vec<Complex64> = roots.iter().copied().filter(|z| z.im == 0.0).collect();
-    for z in upper {
-        out.push(z);
-        out.push(z.conj());
+    // pair conjugates: real roots exactly real, each upper root with its mirror image
+    let tol = 1e-12;
+    let mut upper: Vec<Complex64> = Vec::new();
+    let mut out: Vec<Complex64> = Vec::new();
+    for v in &z {
+        if v.im.abs() <= tol * v.norm() {
+            out.push(Complex64::new(v.re, 0.0));
+        } else if v.im > 0.0 {
+            upper.push(*v);
+        }
     }
-    if out.len() != roots.len() {
-        return Ok(roots);
+    let lower = z.iter().filter(|v| v.im < -tol * v.norm()).count();
+    for v in &upper {
+        out.push(*v);
+        out.push(v.conj());
+    }
+    let distinct = out.iter().enumerate().all(|(i, a)| {
+        out[i + 1..]
+            .iter()
+            .all(|b| (a - b).norm() > 1e-9 * a.norm().max(b.norm()))
+    });
+    if worst > 1e-9 || lower != upper.len() || out.len() != n || !distinct {
+        return Err(Error::NotConverged {
+            what: format!("roots of a degree-{n} Padé polynomial (Aberth iteration)"),
+            iterations,
+            residual: worst,
+        });
     }
     Ok(out)
 }
@@ -326,7 +370,8 @@ fn pade_roots(td: f64, m: usize, n: usize) -> Result<(Vec<Complex64>, Vec<Comple
 /// rounding. `td = 0` or `n = 0` gives the static gain 1.
 ///
 /// # Errors
-/// As [`pade`]; [`Error::NotConverged`] if the root computation fails.
+/// As [`pade`]; [`Error::NotConverged`] if the poles cannot be computed accurately (beyond
+/// order 30 or so: double-double precision no longer resolves them).
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -554,7 +599,8 @@ pub fn phase_error(g: &TransferFunction, td: f64, w: f64) -> Result<f64> {
 /// For small `ω td` it behaves like `(n!)² / ((2n)! (2n+1)!) (ω td)^{2n+1}`.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for a negative or non-finite `td` or `w`, or as [`pade`].
+/// [`Error::InvalidParameter`] for a negative or non-finite `td` or `w`, or as [`pade`];
+/// [`Error::NotConverged`] as [`pade_state_space`].
 pub fn pade_phase_error(td: f64, n: usize, w: f64) -> Result<f64> {
     check_delay("delay Td", td)?;
     check_non_negative("frequency w", w)?;

@@ -422,3 +422,45 @@ fn balanced_realisation_against_companion_form() {
         }
     }
 }
+
+#[test]
+fn phase_error_against_80_digit_roots() {
+    // tests/data/delay_pade.json "phase_error": from the poles in 80-digit arithmetic. Ours
+    // come from double-double polished poles; the phase is a sum of n arguments of size up to
+    // π plus ω td, so allow a few ulp of ω td.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/delay_pade.json"
+    ))
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut worst: f64 = 0.0;
+    for c in v["phase_error"].as_array().unwrap() {
+        let n = c["n"].as_u64().unwrap() as usize;
+        let x: f64 = c["x"].as_str().unwrap().parse().unwrap();
+        let want: f64 = c["error"].as_str().unwrap().parse().unwrap();
+        for td in [1.0, 0.01] {
+            let got = delay::pade_phase_error(td, n, x / td).unwrap();
+            let d = (got - want).abs();
+            assert!(
+                d <= 8.0 * f64::EPSILON * x.max(1.0),
+                "n = {n} x = {x}: {got:e} vs {want:e}"
+            );
+            worst = worst.max(d / x.max(1.0));
+        }
+    }
+    println!("phase error vs 80-digit roots: worst {worst:.1e} · max(1, ω td)");
+}
+
+#[test]
+fn high_orders_work_to_25_and_fail_loudly_beyond_reach() {
+    let p = delay::pade_state_space(1.0, 25).unwrap();
+    let (a, b) = (p.a(), p.b());
+    assert!((a + a.transpose() + b * b.transpose()).amax() < 1e-13 * a.amax());
+    // order 40: the coefficients are still fine, the poles are out of double-double's reach
+    assert!(pade(1.0, 40).is_ok());
+    assert!(matches!(
+        delay::pade_state_space(1.0, 40),
+        Err(Error::NotConverged { .. })
+    ));
+}

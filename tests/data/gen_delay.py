@@ -6,6 +6,8 @@ first, normalised as python-control does (denominator monic, P(0) = 1):
 
 * "python_control": control.pade(T, den_deg, num_deg) from python-control (its float
   recursion, Golub & van Loan Alg. 11.3.1), den_deg = 1..10, several num_deg, T over decades.
+* "phase_error": the phase error of Padé(n, n) of exp(-s) at omega = x, from its poles found
+  in 80-digit arithmetic (mpmath.polyroots).
 * "exact": the closed form evaluated in exact rational arithmetic (fractions.Fraction) with T
   taken as the exact binary value of the double, then rounded once to the nearest double
   (float(Fraction) rounds correctly), den_deg = 1..20.
@@ -24,6 +26,7 @@ from fractions import Fraction
 from math import factorial
 
 import control
+import mpmath
 
 T_VALUES = [1e-3, 1.0 / 53.0, 0.1, 1.0, 7.3, 21.95, 100.0, 1e3]
 
@@ -42,6 +45,17 @@ def exact_pade(T, m, n):
     return [float(c) for c in num], [float(c) for c in den]
 
 
+def exact_phase_error(n, x):
+    """Phase error of Padé(n, n) of exp(-s) at omega = x: the unwrapped phase
+    -2 sum_p arg(1 - j x / p) over the roots p of D, found in 80-digit arithmetic, plus x."""
+    mpmath.mp.dps = 80
+    den = [factorial(2 * n - k) * factorial(n) // (factorial(k) * factorial(n - k))
+           for k in range(n, -1, -1)]
+    roots = mpmath.polyroots([mpmath.mpf(c) for c in den], maxsteps=3000, extraprec=3000)
+    z = mpmath.mpc(0, x)
+    return float(sum(-2 * mpmath.arg(1 - z / p) for p in roots) + x)
+
+
 def main():
     pc, ex = [], []
     for T in T_VALUES:
@@ -57,11 +71,14 @@ def main():
                 ex.append({"T": repr(T), "num_deg": m, "den_deg": n,
                            "num": [repr(c) for c in num],
                            "den": [repr(c) for c in den]})
+    phase = [{"n": n, "x": repr(x), "error": repr(exact_phase_error(n, x))}
+             for n in (1, 2, 5, 10, 15, 20, 25) for x in (0.5, 3.0, 10.0, 30.0)]
     out = {
         "generator": "tests/data/gen_delay.py",
         "python_control_version": control.__version__,
         "python_control": pc,
         "exact": ex,
+        "phase_error": phase,
     }
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "delay_pade.json")
     with open(path, "w") as f:
