@@ -50,6 +50,7 @@ pub use tf::{FeedbackSign, TransferFunction};
 /// Re-exports of everything a typical user needs.
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
+    pub use crate::delay::{DelayedLoop, DelayedSystem};
     pub use crate::error::Error;
     pub use crate::poly::Poly;
     pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
