@@ -1243,19 +1243,23 @@ impl Rk4 {
     /// Exact simulation of a loop with a delay, [`DelayedLoop`], as a delay-differential
     /// equation `dx/dt = A x + B (r(t) − C x(t − Td))` by the method of steps with RK4.
     ///
-    /// Every stage of a step needs the output at `stage time − Td`, which lies in the past
-    /// when `h ≤ Td`: it is read from the stored history by a cubic Hermite interpolant through
-    /// the node values and their derivatives (`C dx/dt` at both ends of each step, the end one
-    /// with the input's left limit), so the global error stays `O(h⁴)` where the solution is
-    /// smooth within each step — as when `Td` is a whole number of steps and the reference
-    /// jumps only at nodes. The reference is sampled at `t` (right limit), `t + h/2` and just
-    /// below `t + h` (left limit), so a jump at a node is integrated exactly. `Td = 0` simulates
-    /// the ordinary closed loop.
+    /// The loop is integrated on a grid on which `Td` is a whole number `J` of steps: the
+    /// run's own grid when it is one (to within `1e-9` steps), else the finer grid of step
+    /// `Td / ceil(Td / h)`, whose samples are then read back onto the run's grid by cubic
+    /// Hermite interpolation. So the breaking points of the solution (the reference's jump at
+    /// 0 repeated at `Td, 2 Td, …`) fall on nodes, and `h` may even exceed `Td`. Every stage
+    /// needs the output at `stage time − Td`, a node or a mid-step point `J` steps back, read
+    /// from the stored history by a cubic Hermite interpolant through the node values and
+    /// their derivatives (`C dx/dt` at both ends of each step, the end one with the input's
+    /// left limit). The reference is sampled at `t` (right limit), `t + h/2` and just below
+    /// `t + h` (left limit), so a jump at a node is integrated exactly. The global error is
+    /// `O(h⁴)` for a reference that is smooth apart from jumps at `t = 0` (a step), whatever
+    /// `Td / h`. `Td = 0` simulates the ordinary closed loop.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] if the step exceeds a non-zero delay (`h > Td`);
     /// [`Error::DimensionMismatch`] if `r` or `x0` do not fit; [`Error::Diverged`] if the state
-    /// stops being finite; bad times as [`Rk4::grid`].
+    /// stops being finite; [`Error::InvalidParameter`] if the delay is so short against the
+    /// run that the aligned grid would need more than 10⁸ steps; bad times as [`Rk4::grid`].
     pub fn simulate_delay_loop<I: Input + ?Sized>(
         &self,
         lp: &DelayedLoop,
@@ -1288,23 +1292,38 @@ impl Rk4 {
             }
             return Ok(resp);
         }
-        if dt > td {
+        if grid.n_steps == 0 {
+            return Ok(run_loop(lp, r, x0, grid)?.0);
+        }
+        if let Shift::Steps(j) = shift_of(td, dt)
+            && j >= 1
+        {
+            return Ok(run_loop(lp, r, x0, grid)?.0);
+        }
+        // a grid aligned with the delay, at most as coarse as the run's
+        let j = (td / dt).ceil().max(1.0);
+        let dtp = td / j;
+        let steps = (t_end / dtp).ceil();
+        if steps > 1e8 {
             return Err(Error::InvalidParameter {
-                name: "step size h".into(),
-                value: self.h(),
+                name: "loop delay Td".into(),
+                value: td,
                 reason: format!(
-                    "must not exceed the loop delay Td = {td} (the method of steps reads the \
-                     past only)"
+                    "too short for a run to {t_end}: a grid aligned with it needs {steps:e} steps"
                 ),
             });
         }
+        let np = (steps as usize).max(1);
+        let igrid = crate::sim::Grid {
+            t0: 0.0,
+            t_end: np as f64 * dtp,
+            n_steps: np,
+        };
+        let idt = igrid.dt();
+        let (inner, dx0, dx1) = run_loop(lp, r, x0, igrid)?;
+        let ins = np + 1;
         let ns = grid.n_steps + 1;
-        let shift = shift_of(td, dt);
-        let a = rows(g.a());
-        let b = rows(g.b());
         let c = rows(g.c());
-        let ca = rows(&(g.c() * g.a()));
-        let cb = rows(&(g.c() * g.b()));
         let mut resp = DelayedResponse {
             t: Vec::with_capacity(ns),
             x: vec![0.0; n * ns],
@@ -1312,72 +1331,35 @@ impl Rk4 {
             n_states: n,
             n_outputs: p,
         };
-        // derivative of y at the start (right) and end (left) of every step
-        let mut dy0 = vec![0.0; p * grid.n_steps.max(1)];
-        let mut dy1 = vec![0.0; p * grid.n_steps.max(1)];
-        let mut y_before = vec![0.0; p];
-        matvec(&c, n, x0, &mut y_before);
-        let mut x = x0.to_vec();
+        let mut x = vec![0.0; n];
         let mut y = vec![0.0; p];
-        let (mut u0, mut um, mut u1) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-        let mut yd = vec![0.0; p];
-        let (mut k1, mut k2, mut k3, mut k4) =
-            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut tmp = vec![0.0; n];
-        let f = |x: &[f64], u: &[f64], dx: &mut [f64]| {
-            matvec(&a, n, x, dx);
-            matvec_add(&b, m, u, dx);
-        };
         for k in 0..ns {
             let t = grid.time(k);
             resp.t.push(t);
+            let s = t / idt;
+            let (mut i, mut theta) = (s.floor() as usize, s - s.floor());
+            if i >= np {
+                i = np - 1;
+                theta = 1.0;
+            }
+            for (q, xq) in x.iter_mut().enumerate() {
+                let row = &inner.x[q * ins..(q + 1) * ins];
+                *xq = if theta == 0.0 {
+                    row[i]
+                } else {
+                    hermite(
+                        row[i],
+                        row[i + 1],
+                        dx0[i * n + q],
+                        dx1[i * n + q],
+                        idt,
+                        theta,
+                    )
+                };
+            }
             matvec(&c, n, &x, &mut y);
             store(&mut resp.x, ns, k, &x);
             store(&mut resp.y, ns, k, &y);
-            if k + 1 == ns {
-                break;
-            }
-            let t1 = grid.time(k + 1);
-            let stage =
-                |frac: f64, t_in: f64, u: &mut [f64], yd: &mut [f64], resp: &DelayedResponse| {
-                    let at = locate(k, frac, shift, t, dt, k);
-                    delayed_output(at, resp, ns, &dy0, &dy1, &y_before, dt, yd);
-                    r.eval(t_in, u);
-                    for (ui, yi) in u.iter_mut().zip(yd.iter()) {
-                        *ui -= yi;
-                    }
-                };
-            stage(0.0, t, &mut u0, &mut yd, &resp);
-            stage(0.5, t + 0.5 * dt, &mut um, &mut yd, &resp);
-            stage(1.0, t1.next_down(), &mut u1, &mut yd, &resp);
-            f(&x, &u0, &mut k1);
-            for i in 0..n {
-                tmp[i] = x[i] + 0.5 * dt * k1[i];
-            }
-            f(&tmp, &um, &mut k2);
-            for i in 0..n {
-                tmp[i] = x[i] + 0.5 * dt * k2[i];
-            }
-            f(&tmp, &um, &mut k3);
-            for i in 0..n {
-                tmp[i] = x[i] + dt * k3[i];
-            }
-            f(&tmp, &u1, &mut k4);
-            // dy at the start of the step: C k1
-            matvec(&c, n, &k1, &mut dy0[k * p..(k + 1) * p]);
-            for i in 0..n {
-                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-            if let Some(state) = x.iter().position(|v| !v.is_finite()) {
-                return Err(Error::Diverged {
-                    time: t1,
-                    step: k + 1,
-                    state,
-                });
-            }
-            // dy at the end of the step: C A x(t1) + C B u(t1−)
-            matvec(&ca, n, &x, &mut dy1[k * p..(k + 1) * p]);
-            matvec_add(&cb, m, &u1, &mut dy1[k * p..(k + 1) * p]);
         }
         Ok(resp)
     }
@@ -1396,6 +1378,103 @@ impl Rk4 {
             t_end,
         )
     }
+}
+
+/// The method-of-steps RK4 run of a loop on `grid` (on which the delay should be a whole
+/// number of steps), with the state derivatives at the start (`k1`) and end of every step
+/// (`A x_{k+1} + B u(t_{k+1}−)`), n per step.
+fn run_loop<I: Input + ?Sized>(
+    lp: &DelayedLoop,
+    r: &I,
+    x0: &[f64],
+    grid: crate::sim::Grid,
+) -> Result<(DelayedResponse, Vec<f64>, Vec<f64>)> {
+    let g = &lp.forward;
+    let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
+    let dt = grid.dt();
+    let ns = grid.n_steps + 1;
+    let shift = shift_of(lp.delay, dt);
+    let a = rows(g.a());
+    let b = rows(g.b());
+    let c = rows(g.c());
+    let mut resp = DelayedResponse {
+        t: Vec::with_capacity(ns),
+        x: vec![0.0; n * ns],
+        y: vec![0.0; p * ns],
+        n_states: n,
+        n_outputs: p,
+    };
+    // state and output derivatives at the start (right) and end (left) of every step
+    let steps = grid.n_steps.max(1);
+    let mut dx0 = vec![0.0; n * steps];
+    let mut dx1 = vec![0.0; n * steps];
+    let mut dy0 = vec![0.0; p * steps];
+    let mut dy1 = vec![0.0; p * steps];
+    let mut y_before = vec![0.0; p];
+    matvec(&c, n, x0, &mut y_before);
+    let mut x = x0.to_vec();
+    let mut y = vec![0.0; p];
+    let (mut u0, mut um, mut u1) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    let mut yd = vec![0.0; p];
+    let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut tmp = vec![0.0; n];
+    let f = |x: &[f64], u: &[f64], dx: &mut [f64]| {
+        matvec(&a, n, x, dx);
+        matvec_add(&b, m, u, dx);
+    };
+    for k in 0..ns {
+        let t = grid.time(k);
+        resp.t.push(t);
+        matvec(&c, n, &x, &mut y);
+        store(&mut resp.x, ns, k, &x);
+        store(&mut resp.y, ns, k, &y);
+        if k + 1 == ns {
+            break;
+        }
+        let t1 = grid.time(k + 1);
+        let stage =
+            |frac: f64, t_in: f64, u: &mut [f64], yd: &mut [f64], resp: &DelayedResponse| {
+                let at = locate(k, frac, shift, t, dt, k);
+                delayed_output(at, resp, ns, &dy0, &dy1, &y_before, dt, yd);
+                r.eval(t_in, u);
+                for (ui, yi) in u.iter_mut().zip(yd.iter()) {
+                    *ui -= yi;
+                }
+            };
+        stage(0.0, t, &mut u0, &mut yd, &resp);
+        stage(0.5, t + 0.5 * dt, &mut um, &mut yd, &resp);
+        stage(1.0, t1.next_down(), &mut u1, &mut yd, &resp);
+        f(&x, &u0, &mut k1);
+        for i in 0..n {
+            tmp[i] = x[i] + 0.5 * dt * k1[i];
+        }
+        f(&tmp, &um, &mut k2);
+        for i in 0..n {
+            tmp[i] = x[i] + 0.5 * dt * k2[i];
+        }
+        f(&tmp, &um, &mut k3);
+        for i in 0..n {
+            tmp[i] = x[i] + dt * k3[i];
+        }
+        f(&tmp, &u1, &mut k4);
+        dx0[k * n..(k + 1) * n].copy_from_slice(&k1);
+        matvec(&c, n, &k1, &mut dy0[k * p..(k + 1) * p]);
+        for i in 0..n {
+            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        if let Some(state) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Diverged {
+                time: t1,
+                step: k + 1,
+                state,
+            });
+        }
+        // derivatives at the end of the step: A x(t1) + B u(t1−), and C times that
+        f(&x, &u1, &mut dx1[k * n..(k + 1) * n]);
+        let (lo, hi) = (k * n, (k + 1) * n);
+        matvec(&c, n, &dx1[lo..hi], &mut dy1[k * p..(k + 1) * p]);
+    }
+    Ok((resp, dx0, dx1))
 }
 
 /// The loop's output at a delayed time, from the history in `resp` (nodes), `dy0`/`dy1`

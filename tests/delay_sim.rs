@@ -223,7 +223,7 @@ fn loop_converges_at_fourth_order_when_the_delay_is_whole_steps() {
 }
 
 #[test]
-fn loop_between_nodes_is_second_order_for_a_step_and_fourth_for_a_smooth_reference() {
+fn loop_between_nodes_is_fourth_order_too() {
     let (k, td) = (0.8, 0.93);
     let lp =
         DelayedLoop::from_transfer_function(&TransferFunction::new(&[k], &[1.0, 1.0]).unwrap(), td)
@@ -243,10 +243,15 @@ fn loop_between_nodes_is_second_order_for_a_step_and_fourth_for_a_smooth_referen
         "loop, step, Td between nodes: errors {}, orders {orders:.3?}",
         sci(&errs)
     );
-    // the kink of y(t − Td) at t = Td falls inside a step: RK4 drops to second order there
-    for o in &orders {
-        assert!((1.8..=2.2).contains(o), "order {o}");
+    // integrated on a grid aligned with Td (so the kink of y(t − Td) at t = Td is a node)
+    // and read back by Hermite interpolation: O(h^4), though not a clean power law, since the
+    // read-back position within a step changes with h; so check the bound and the overall rate
+    for (e, n) in errs.iter().zip([36, 72, 144, 288]) {
+        let h = t_end / n as f64;
+        assert!(*e <= 5e-3 * h.powi(4), "n = {n}: {e:e}");
     }
+    let overall = (errs[0] / errs[3]).log2() / 3.0;
+    assert!((3.6..=4.6).contains(&overall), "overall order {overall}");
     // a reference that starts smoothly (r = sin^4 t: r, r', r'', r''' vanish at 0) has no kink
     let r_smooth = |t: f64| if t <= 0.0 { 0.0 } else { t.sin().powi(4) };
     let t_end = 4.0;
@@ -261,9 +266,9 @@ fn loop_between_nodes_is_second_order_for_a_step_and_fourth_for_a_smooth_referen
     let d: Vec<f64> = ys.windows(2).map(|w| (w[0] - w[1]).abs()).collect();
     let orders: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
     println!("loop, smooth reference, Td between nodes: Richardson orders {orders:.3?}");
-    for o in &orders {
-        assert!((3.6..=4.4).contains(o), "order {o}");
-    }
+    // the same read-back effect: judge the rate over the two halvings together
+    let overall = (d[0] / d[2]).log2() / 2.0;
+    assert!((3.6..=4.6).contains(&overall), "overall order {overall}");
 }
 
 #[test]
@@ -303,6 +308,22 @@ fn pade_loops_of_rising_order_approach_the_exact_loop() {
         last = e;
     }
     assert!(last < 1e-2);
+}
+
+#[test]
+fn loop_step_may_exceed_the_delay() {
+    // h = 0.1 > Td = 0.03: integrated internally with steps of 0.03, sampled every 0.1
+    let (k, td) = (0.8, 0.03);
+    let g = TransferFunction::new(&[k], &[1.0, 1.0]).unwrap();
+    let lp = DelayedLoop::from_transfer_function(&g, td).unwrap();
+    let r = Rk4::new(0.1).unwrap().step_delay_loop(&lp, 0.06).unwrap();
+    assert_eq!(r.times(), &[0.0, 0.06]);
+    let want = loop_by_hand(k, td, 0.06);
+    assert!(
+        (r.output(0)[1] - want).abs() < 1e-9,
+        "{} vs {want}",
+        r.output(0)[1]
+    );
 }
 
 #[test]
@@ -356,16 +377,17 @@ fn bad_input_is_an_error() {
         DelayedLoop::new(two_in, 0.1),
         Err(Error::DimensionMismatch { .. })
     ));
-    // the method of steps needs h <= Td
-    let lp = DelayedLoop::new(ss.clone(), 0.05).unwrap();
+    // a delay so short that a grid aligned with it would be enormous
+    let lp = DelayedLoop::new(ss.clone(), 1e-12).unwrap();
     let e = Rk4::new(0.1)
         .unwrap()
         .step_delay_loop(&lp, 1.0)
         .unwrap_err();
     assert!(
-        matches!(&e, Error::InvalidParameter { name, .. } if name == "step size h"),
+        matches!(&e, Error::InvalidParameter { name, .. } if name == "loop delay Td"),
         "{e}"
     );
+    let lp = DelayedLoop::new(ss.clone(), 0.05).unwrap();
     // sizes of x0 and of the input
     let sys = DelayedSystem::new(ss.clone(), 0.1, 0.0).unwrap();
     let sim = Rk4::new(0.01).unwrap();
