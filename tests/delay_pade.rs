@@ -180,6 +180,8 @@ fn bad_input_is_an_error_naming_the_culprit() {
         matches!(&e, Error::InvalidParameter { name, value, .. } if name == "numerator degree" && *value == 3.0),
         "{e}"
     );
+    assert!(pade(1.0, 1 << 21).is_err());
+    assert!(delay::pade_state_space(1.0, 1 << 21).is_err());
     // coefficients beyond f64: (2n)!/n!/td^n overflows for tiny td at order 20
     let e = pade(1e-300, 20).unwrap_err();
     assert!(e.to_string().contains("overflow"), "{e}");

@@ -311,6 +311,20 @@ fn pade_loops_of_rising_order_approach_the_exact_loop() {
 }
 
 #[test]
+fn a_delayed_static_gain_is_the_input_shifted() {
+    let gain = StateSpace::from_gain(DMatrix::from_element(1, 1, 2.0)).unwrap();
+    let sim = Rk4::new(0.1).unwrap();
+    for td in [0.3, 0.25] {
+        let sys = DelayedSystem::new(gain.clone(), td, 0.0).unwrap();
+        let r = sim.step_delayed(&sys, 1.0).unwrap();
+        for (t, y) in r.times().iter().zip(r.output(0)) {
+            let want = if *t + 1e-12 >= td { 2.0 } else { 0.0 };
+            assert_eq!(*y, want, "td = {td}, t = {t}");
+        }
+    }
+}
+
+#[test]
 fn loop_step_may_exceed_the_delay() {
     // h = 0.1 > Td = 0.03: integrated internally with steps of 0.03, sampled every 0.1
     let (k, td) = (0.8, 0.03);
