@@ -211,8 +211,8 @@ pub fn pade(td: f64, n: usize) -> Result<TransferFunction> {
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for `td` negative or not finite, for `num_deg > den_deg`, and
-/// when a coefficient overflows or underflows `f64` (about `td < 1e-13` or `td > 1e13` at
-/// order 20 — rescale time then).
+/// when a coefficient overflows or underflows `f64` (at order 20 for about `td < 3e-14` or
+/// `td > 3e16` — rescale time then).
 ///
 /// ```
 /// let p = dynsys::delay::pade_with_degrees(1.0, 2, 3)?;   // python-control: pade(1, 3, 2)
@@ -693,6 +693,7 @@ pub fn pade_order_for_phase(td: f64, w_max: f64, max_error: f64) -> Result<usize
 /// # Ok::<(), dynsys::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DelayedSystem {
     model: StateSpace,
     input_delay: f64,
@@ -793,6 +794,7 @@ impl DelayedSystem {
 /// # Ok::<(), dynsys::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DelayedLoop {
     forward: StateSpace,
     delay: f64,
