@@ -5,7 +5,8 @@
 //!   of speed `v` (4-218) — the mixing tank and the steel-rolling thickness loop of Fig. 4-73.
 //! * [`pade`], [`pade_with_degrees`]: Padé approximations of any degrees, (4-224) is `pade(td, 1)`;
 //!   [`pade_state_space`]: a balanced realisation (a cascade of all-pass sections) that stays
-//!   well conditioned at high order, where the companion form does not.
+//!   well conditioned at high order, where the companion form does not;
+//!   [`pade_state_space_with_degrees`]: a cascade of low-order sections for unequal degrees.
 //! * [`maclaurin`], [`maclaurin_reciprocal`]: the truncated series (4-222) and its reciprocal
 //!   form (4-223), any order.
 //! * [`phase_error`], [`pade_phase_error`], [`pade_order_for_phase`]: how far an approximation's
@@ -415,6 +416,98 @@ pub fn pade_state_space(td: f64, n: usize) -> Result<StateSpace> {
                 DMatrix::from_element(1, 1, 1.0),
             )?
         };
+        sys = Some(match sys {
+            None => sec,
+            Some(s) => s.series(&sec)?,
+        });
+    }
+    sys.ok_or_else(|| Error::Invalid {
+        what: "Padé realisation: no poles found".into(),
+    })
+}
+
+/// A realisation of the `(num_deg, den_deg)` Padé approximation of `e^{−td s}` as a cascade of
+/// first- and second-order sections, each `g (zeros) / (poles)` in controllable form with
+/// coefficients of the size of the (accurately computed) poles and zeros; the gain
+/// `g = |k|^{1/sections}` is shared out evenly (`k` the leading numerator coefficient). Equal
+/// degrees give the balanced all-pass cascade of [`pade_state_space`].
+///
+/// Complex zero pairs go with complex pole pairs, real zeros fill the remaining places;
+/// sections are in order of increasing pole magnitude.
+///
+/// # Errors
+/// As [`pade_with_degrees`] and [`pade_state_space`].
+///
+/// ```
+/// use dynsys::prelude::*;
+/// let p = dynsys::delay::pade_state_space_with_degrees(0.5, 3, 4)?;
+/// let want = dynsys::delay::pade_with_degrees(0.5, 3, 4)?;
+/// let w = Complex64::new(0.0, 5.0);
+/// assert!((p.eval(w)[(0, 0)] - want.eval(w)).norm() < 1e-13);
+/// assert!((p.dc_gain()?[(0, 0)] - 1.0).abs() < 1e-14);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn pade_state_space_with_degrees(
+    td: f64,
+    num_deg: usize,
+    den_deg: usize,
+) -> Result<StateSpace> {
+    check_delay("delay Td", td)?;
+    check_degrees(num_deg, den_deg)?;
+    if num_deg == den_deg {
+        return pade_state_space(td, den_deg);
+    }
+    let tf = pade_with_degrees(td, num_deg, den_deg)?;
+    if td == 0.0 || den_deg == 0 {
+        return StateSpace::from_gain(DMatrix::from_element(1, 1, 1.0));
+    }
+    let k = tf.num().leading();
+    let (zeros, poles) = pade_roots(td, num_deg, den_deg)?;
+    let mut pole_groups: Vec<Vec<Complex64>> = poles
+        .iter()
+        .filter(|p| p.im >= 0.0)
+        .map(|p| {
+            if p.im == 0.0 {
+                vec![*p]
+            } else {
+                vec![*p, p.conj()]
+            }
+        })
+        .collect();
+    pole_groups.sort_by(|a, b| a[0].norm().total_cmp(&b[0].norm()));
+    let mut zero_pairs: Vec<Complex64> = zeros.iter().copied().filter(|z| z.im > 0.0).collect();
+    let mut zero_reals: Vec<Complex64> = zeros.iter().copied().filter(|z| z.im == 0.0).collect();
+    let mut sections: Vec<(Vec<Complex64>, Vec<Complex64>)> = Vec::new();
+    for grp in &pole_groups {
+        let mut zs = Vec::new();
+        if grp.len() == 2
+            && let Some(z) = zero_pairs.pop()
+        {
+            zs.push(z);
+            zs.push(z.conj());
+        }
+        while zs.len() < grp.len() {
+            match zero_reals.pop() {
+                Some(z) => zs.push(z),
+                None => break,
+            }
+        }
+        sections.push((zs, grp.clone()));
+    }
+    if !zero_pairs.is_empty() || !zero_reals.is_empty() {
+        return Err(Error::Invalid {
+            what: format!(
+                "Padé ({num_deg}, {den_deg}): zeros left over after pairing them with poles"
+            ),
+        });
+    }
+    let g = k.abs().powf(1.0 / sections.len() as f64);
+    let mut sys: Option<StateSpace> = None;
+    for (i, (zs, ps)) in sections.iter().enumerate() {
+        let gain = if i == 0 { g * k.signum() } else { g };
+        let num = Poly::from_roots(zs)?.scale(gain);
+        let den = Poly::from_roots(ps)?;
+        let sec = TransferFunction::from_polys(num, den)?.to_state_space()?;
         sys = Some(match sys {
             None => sec,
             Some(s) => s.series(&sec)?,

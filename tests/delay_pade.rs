@@ -466,3 +466,60 @@ fn high_orders_work_to_25_and_fail_loudly_beyond_reach() {
         Err(Error::NotConverged { .. })
     ));
 }
+
+#[test]
+fn unequal_degree_cascade_against_exact_frequency_response() {
+    // tests/data/delay_pade.json "response": P(jw) of Padé(m, n) of e^{-s} in exact rationals
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/delay_pade.json"
+    ))
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let f = |x: &serde_json::Value| x.as_str().unwrap().parse::<f64>().unwrap();
+    let (mut worst_cascade, mut worst_companion): (f64, f64) = (0.0, 0.0);
+    for c in v["response"].as_array().unwrap() {
+        let m = c["num_deg"].as_u64().unwrap() as usize;
+        let n = c["den_deg"].as_u64().unwrap() as usize;
+        let w = f(&c["w"]);
+        let want = Complex64::new(f(&c["re"]), f(&c["im"]));
+        let s = Complex64::new(0.0, w);
+        let cascade = delay::pade_state_space_with_degrees(1.0, m, n).unwrap();
+        assert_eq!(cascade.n_states(), n);
+        let e = (cascade.eval(s)[(0, 0)] - want).norm() / want.norm();
+        assert!(e < 1e-13, "cascade ({m},{n}) w = {w}: {e:e}");
+        worst_cascade = worst_cascade.max(e);
+        if n >= 16 {
+            let comp = pade_with_degrees(1.0, m, n)
+                .unwrap()
+                .to_state_space()
+                .unwrap();
+            let ec = (comp.eval(s)[(0, 0)] - want).norm() / want.norm();
+            worst_companion = worst_companion.max(ec);
+        }
+    }
+    println!(
+        "Padé(m, n) frequency response vs exact rationals: cascade {worst_cascade:.1e}, \
+         companion (n >= 16) {worst_companion:.1e}"
+    );
+    assert!(worst_companion > 10.0 * worst_cascade);
+    // stable and unit dc gain where Ehle's theorem says stable
+    for n in 1usize..=16 {
+        for m in n.saturating_sub(2)..n {
+            let c = delay::pade_state_space_with_degrees(0.3, m, n).unwrap();
+            assert!(c.is_stable().unwrap(), "({m},{n})");
+            assert!(
+                (c.dc_gain().unwrap()[(0, 0)] - 1.0).abs() < 1e-12,
+                "({m},{n})"
+            );
+        }
+    }
+    assert!(delay::pade_state_space_with_degrees(1.0, 3, 2).is_err());
+    assert!(delay::pade_state_space_with_degrees(-1.0, 1, 2).is_err());
+    assert_eq!(
+        delay::pade_state_space_with_degrees(0.0, 1, 2)
+            .unwrap()
+            .n_states(),
+        0
+    );
+}

@@ -8,6 +8,7 @@ first, normalised as python-control does (denominator monic, P(0) = 1):
   recursion, Golub & van Loan Alg. 11.3.1), den_deg = 1..10, several num_deg, T over decades.
 * "phase_error": the phase error of Padé(n, n) of exp(-s) at omega = x, from its poles found
   in 80-digit arithmetic (mpmath.polyroots).
+* "response": P(jw) of the (m, n) Padé approximation of exp(-s), evaluated in exact rationals.
 * "exact": the closed form evaluated in exact rational arithmetic (fractions.Fraction) with T
   taken as the exact binary value of the double, then rounded once to the nearest double
   (float(Fraction) rounds correctly), den_deg = 1..20.
@@ -56,6 +57,28 @@ def exact_phase_error(n, x):
     return float(sum(-2 * mpmath.arg(1 - z / p) for p in roots) + x)
 
 
+def exact_response(m, n, w):
+    """P(jw) of the (m, n) Padé approximation of exp(-s), in exact rationals (w a double)."""
+    T = Fraction(1)
+    w = Fraction(w)
+    num = [Fraction((-1) ** k * factorial(m + n - k) * factorial(m),
+                    factorial(m + n) * factorial(k) * factorial(m - k)) * T ** k
+           for k in range(m + 1)]
+    den = [Fraction(factorial(m + n - k) * factorial(n),
+                    factorial(m + n) * factorial(k) * factorial(n - k)) * T ** k
+           for k in range(n + 1)]
+
+    def at_jw(c):
+        re = sum(ck * w ** k * (-1) ** (k // 2) for k, ck in enumerate(c) if k % 2 == 0)
+        im = sum(ck * w ** k * (-1) ** ((k - 1) // 2) for k, ck in enumerate(c) if k % 2 == 1)
+        return re, im
+
+    a, b = at_jw(num)
+    c, d = at_jw(den)
+    q = c * c + d * d
+    return float((a * c + b * d) / q), float((b * c - a * d) / q)
+
+
 def main():
     pc, ex = [], []
     for T in T_VALUES:
@@ -73,12 +96,17 @@ def main():
                            "den": [repr(c) for c in den]})
     phase = [{"n": n, "x": repr(x), "error": repr(exact_phase_error(n, x))}
              for n in (1, 2, 5, 10, 15, 20, 25) for x in (0.5, 3.0, 10.0, 30.0)]
+    response = [{"num_deg": m, "den_deg": n, "w": repr(w),
+                 "re": repr(exact_response(m, n, w)[0]), "im": repr(exact_response(m, n, w)[1])}
+                for (m, n) in ((3, 4), (9, 10), (14, 16), (15, 16), (19, 20), (0, 4))
+                for w in (0.5, 3.0, 10.0, 30.0)]
     out = {
         "generator": "tests/data/gen_delay.py",
         "python_control_version": control.__version__,
         "python_control": pc,
         "exact": ex,
         "phase_error": phase,
+        "response": response,
     }
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "delay_pade.json")
     with open(path, "w") as f:
