@@ -17,6 +17,7 @@
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //!
 //! ## A taste
 //! ```
@@ -37,6 +38,7 @@
 pub mod analysis;
 pub mod delay;
 pub mod error;
+pub mod linearize;
 pub mod poly;
 pub mod sim;
 pub mod ss;
@@ -52,6 +54,10 @@ pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::delay::{DelayedLoop, DelayedSystem};
     pub use crate::error::Error;
+    pub use crate::linearize::{
+        Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
+        linearize_trajectory,
+    };
     pub use crate::poly::Poly;
     pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
