@@ -424,3 +424,24 @@ fn bad_input_is_an_error() {
             .is_err()
     );
 }
+
+#[test]
+fn zero_delays_reproduce_the_plain_simulation() {
+    let g = TransferFunction::new(&[1.0, 2.0, 3.0], &[1.0, 0.5, 4.0, 1.0]).unwrap();
+    let ss = g.to_state_space().unwrap();
+    let sim = Rk4::new(0.005).unwrap();
+    let u = |t: f64| (3.0 * t).sin();
+    let x0 = [0.1, -0.2, 0.3];
+    let want = sim.simulate(&ss, &u, &x0, 2.0).unwrap();
+    let got = sim
+        .simulate_delayed(&DelayedSystem::new(ss, 0.0, 0.0).unwrap(), &u, &x0, 2.0)
+        .unwrap();
+    for (a, b) in got.output(0).iter().zip(want.output(0)) {
+        assert!((a - b).abs() <= 1e-14 * b.abs().max(1.0), "{a} vs {b}");
+    }
+    for i in 0..3 {
+        for (a, b) in got.state(i).iter().zip(want.state(i)) {
+            assert!((a - b).abs() <= 1e-14 * b.abs().max(1.0));
+        }
+    }
+}
