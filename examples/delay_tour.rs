@@ -86,9 +86,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .copied()
         .fold(f64::INFINITY, f64::min);
+    // step-response figures (python-control's step_info), final value 1 = the dc gain
+    let opts = dynsys::sim::StepInfoOptions::default();
+    let ex = exact.step_info_with(0, Some(1.0), &opts)?;
     println!(
         "\nmixing tank step, tau = {tau} s, Td = {td_tank} s (h = {h}):\n  exact delay: output \
-         exactly 0 up to t = {last_zero:.4} s, minimum {exact_min} (no undershoot)"
+         exactly 0 up to t = {last_zero:.4} s, minimum {exact_min}; step_info: undershoot {} %, \
+         rise {:.4} s, settling {:.4} s (Td + ln 50 = {:.4} s)",
+        ex.undershoot,
+        ex.rise_time,
+        ex.settling_time,
+        td_tank + 50f64.ln()
     );
     let mut open_curves = vec![(
         "exact delay".to_string(),
@@ -112,10 +120,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .zip(exact.output(0))
             .map(|(a, b)| (a - b).abs())
             .fold(0.0f64, f64::max);
+        let info = r.step_info_with(0, Some(1.0), &opts)?;
         println!(
-            "  Padé({n}): undershoot {:.3} % at t = {:.4} s, max |y - y_exact| = {err:.3e}",
-            -100.0 * y_min.min(0.0),
-            r.times()[k]
+            "  Padé({n}): undershoot {:.3} % (least y = {y_min:.5} at t = {:.4} s), rise {:.4} s, \
+             settling {:.4} s, max |y - y_exact| = {err:.3e}",
+            info.undershoot,
+            r.times()[k],
+            info.rise_time,
+            info.settling_time
         );
         open_curves.push((
             format!("Padé({n})"),

@@ -32,7 +32,7 @@ use num_complex::Complex64;
 
 use crate::error::{Error, Result, check_non_negative, check_positive};
 use crate::poly::Poly;
-use crate::sim::{Input, Rk4};
+use crate::sim::{Input, Rk4, StepInfo, StepInfoOptions};
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
@@ -994,6 +994,50 @@ impl DelayedResponse {
             return &[];
         }
         &self.y[i * self.n()..(i + 1) * self.n()]
+    }
+
+    /// Step-response figures of output 0 (as [`crate::sim::Response::step_info`]): behind an
+    /// exact delay the undershoot is 0, behind a Padé approximation it is not (4-224).
+    ///
+    /// # Errors
+    /// As [`StepInfo::from_signal`]; [`Error::IndexOutOfRange`] for a response without outputs.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// use dynsys::delay::DelayedSystem;
+    /// let g = TransferFunction::new(&[1.0], &[1.0, 1.0])?;
+    /// let sys = DelayedSystem::from_transfer_function(&g, 0.5, 0.0)?;
+    /// let sim = Rk4::new(1e-3)?;
+    /// let exact = sim.step_delayed(&sys, 10.0)?.step_info()?;
+    /// let pade1 = sim.step(&sys.approximate(1)?, 10.0)?.step_info()?;
+    /// assert_eq!(exact.undershoot, 0.0);
+    /// assert!((pade1.undershoot - 6.8735).abs() < 1e-3);  // per cent
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn step_info(&self) -> Result<StepInfo> {
+        self.step_info_with(0, None, &StepInfoOptions::default())
+    }
+
+    /// Step-response figures of output `output` with steady-state value `y_final` (the last
+    /// sample if `None`) and the given options, as [`crate::sim::Response::step_info_with`].
+    ///
+    /// # Errors
+    /// [`Error::IndexOutOfRange`] for a bad output index; otherwise as
+    /// [`StepInfo::from_signal`].
+    pub fn step_info_with(
+        &self,
+        output: usize,
+        y_final: Option<f64>,
+        options: &StepInfoOptions,
+    ) -> Result<StepInfo> {
+        if output >= self.n_outputs {
+            return Err(Error::IndexOutOfRange {
+                what: "output".into(),
+                index: output,
+                len: self.n_outputs,
+            });
+        }
+        StepInfo::from_signal(self.times(), self.output(output), y_final, options)
     }
 }
 

@@ -155,6 +155,28 @@ fn pade_1_undershoot_and_the_exact_delay_that_has_none() {
         }
         assert!(*y >= 0.0);
     }
+    // the same figures with step_info (percent of the final value)
+    let info = approx.step_info().unwrap();
+    println!(
+        "step_info: Padé(1) undershoot {:.6} %, exact undershoot {} %",
+        info.undershoot,
+        exact.step_info().unwrap().undershoot
+    );
+    assert!((info.undershoot + 100.0 * y_min / info.steady_state).abs() < 1e-6);
+    let ex = exact.step_info().unwrap();
+    assert_eq!(ex.undershoot, 0.0);
+    // a delay shifts the response: rise time (10-90 %) ln 9 as without it, settling (2 %)
+    // Td + ln 50 (closed forms of 1 − e^{−(t − Td)}; the final value is e^{−4.5} short of 1)
+    let opts = dynsys::sim::StepInfoOptions::default();
+    let ex = exact.step_info_with(0, Some(1.0), &opts).unwrap();
+    assert!((ex.rise_time - 9f64.ln()).abs() < 1e-6, "{}", ex.rise_time);
+    assert!(
+        (ex.settling_time - (td + 50f64.ln())).abs() < 1e-6,
+        "{}",
+        ex.settling_time
+    );
+    assert_eq!(ex.overshoot, 0.0);
+    assert!(exact.step_info_with(1, None, &opts).is_err());
     // higher orders: smaller undershoot, in order
     let mut last = -y_min;
     for n in [2, 3, 4, 8] {
