@@ -32,7 +32,7 @@ use num_complex::Complex64;
 
 use crate::error::{Error, Result, check_non_negative, check_positive};
 use crate::poly::Poly;
-use crate::sim::{Input, Rk4, StepInfo, StepInfoOptions};
+use crate::sim::{Input, Response, Rk4};
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
@@ -950,97 +950,6 @@ impl DelayedLoop {
     }
 }
 
-/// Times, states and outputs of an exact-delay run ([`Rk4::simulate_delayed`],
-/// [`Rk4::simulate_delay_loop`]), with the accessors of [`crate::sim::Response`].
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct DelayedResponse {
-    t: Vec<f64>,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    n_states: usize,
-    n_outputs: usize,
-}
-
-impl DelayedResponse {
-    fn n(&self) -> usize {
-        self.t.len()
-    }
-    /// Sample times.
-    pub fn times(&self) -> &[f64] {
-        &self.t
-    }
-    /// Number of samples.
-    pub fn n_samples(&self) -> usize {
-        self.n()
-    }
-    /// Number of states recorded.
-    pub fn n_states(&self) -> usize {
-        self.n_states
-    }
-    /// Number of outputs recorded.
-    pub fn n_outputs(&self) -> usize {
-        self.n_outputs
-    }
-    /// State `i` over time (empty slice for a bad index).
-    pub fn state(&self, i: usize) -> &[f64] {
-        if i >= self.n_states {
-            return &[];
-        }
-        &self.x[i * self.n()..(i + 1) * self.n()]
-    }
-    /// Output `i` over time (empty slice for a bad index).
-    pub fn output(&self, i: usize) -> &[f64] {
-        if i >= self.n_outputs {
-            return &[];
-        }
-        &self.y[i * self.n()..(i + 1) * self.n()]
-    }
-
-    /// Step-response figures of output 0 (as [`crate::sim::Response::step_info`]): behind an
-    /// exact delay the undershoot is 0, behind a Padé approximation it is not (4-224).
-    ///
-    /// # Errors
-    /// As [`StepInfo::from_signal`]; [`Error::IndexOutOfRange`] for a response without outputs.
-    ///
-    /// ```
-    /// use dynsys::prelude::*;
-    /// use dynsys::delay::DelayedSystem;
-    /// let g = TransferFunction::new(&[1.0], &[1.0, 1.0])?;
-    /// let sys = DelayedSystem::from_transfer_function(&g, 0.5, 0.0)?;
-    /// let sim = Rk4::new(1e-3)?;
-    /// let exact = sim.step_delayed(&sys, 10.0)?.step_info()?;
-    /// let pade1 = sim.step(&sys.approximate(1)?, 10.0)?.step_info()?;
-    /// assert_eq!(exact.undershoot, 0.0);
-    /// assert!((pade1.undershoot - 6.8735).abs() < 1e-3);  // per cent
-    /// # Ok::<(), dynsys::Error>(())
-    /// ```
-    pub fn step_info(&self) -> Result<StepInfo> {
-        self.step_info_with(0, None, &StepInfoOptions::default())
-    }
-
-    /// Step-response figures of output `output` with steady-state value `y_final` (the last
-    /// sample if `None`) and the given options, as [`crate::sim::Response::step_info_with`].
-    ///
-    /// # Errors
-    /// [`Error::IndexOutOfRange`] for a bad output index; otherwise as
-    /// [`StepInfo::from_signal`].
-    pub fn step_info_with(
-        &self,
-        output: usize,
-        y_final: Option<f64>,
-        options: &StepInfoOptions,
-    ) -> Result<StepInfo> {
-        if output >= self.n_outputs {
-            return Err(Error::IndexOutOfRange {
-                what: "output".into(),
-                index: output,
-                len: self.n_outputs,
-            });
-        }
-        StepInfo::from_signal(self.times(), self.output(output), y_final, options)
-    }
-}
-
 /// How a delay maps onto the grid: a whole number of steps (read at the nodes, bit for bit) or
 /// a general time (interpolated).
 #[derive(Debug, Clone, Copy)]
@@ -1252,7 +1161,7 @@ impl Rk4 {
         input: &I,
         x0: &[f64],
         t_end: f64,
-    ) -> Result<DelayedResponse> {
+    ) -> Result<Response> {
         let g = &sys.model;
         let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
         check_run_dims(n, m, input.n_inputs(), x0)?;
@@ -1296,13 +1205,7 @@ impl Rk4 {
         let s_in = shift_of(ti, dt);
         let s_out = shift_of(to, dt);
         let s_tot = shift_of(ti + to, dt);
-        let mut resp = DelayedResponse {
-            t: Vec::with_capacity(ns),
-            x: vec![0.0; n * ns],
-            y: vec![0.0; p * ns],
-            n_states: n,
-            n_outputs: p,
-        };
+        let mut resp = Response::preallocated(n, p, ns);
         let mut xa = vec![0.0; n];
         let mut xb = vec![0.0; n];
         let mut tmp = vec![0.0; n];
@@ -1359,10 +1262,25 @@ impl Rk4 {
     /// Unit-step response of a delayed model on input 0 from rest (see
     /// [`simulate_delayed`](Self::simulate_delayed)).
     ///
+    /// Behind an exact delay the step response's undershoot is 0; behind a Padé
+    /// approximation it is not (the remark after (4-224)):
+    /// ```
+    /// use dynsys::prelude::*;
+    /// use dynsys::delay::DelayedSystem;
+    /// let g = TransferFunction::new(&[1.0], &[1.0, 1.0])?;
+    /// let sys = DelayedSystem::from_transfer_function(&g, 0.5, 0.0)?;
+    /// let sim = Rk4::new(1e-3)?;
+    /// let exact = sim.step_delayed(&sys, 10.0)?.step_info()?;
+    /// let pade1 = sim.step(&sys.approximate(1)?, 10.0)?.step_info()?;
+    /// assert_eq!(exact.undershoot, 0.0);
+    /// assert!((pade1.undershoot - 6.8735).abs() < 1e-3);  // per cent
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    ///
     /// # Errors
     /// As [`simulate_delayed`](Self::simulate_delayed); a model without inputs is a
     /// [`Error::DimensionMismatch`].
-    pub fn step_delayed(&self, sys: &DelayedSystem, t_end: f64) -> Result<DelayedResponse> {
+    pub fn step_delayed(&self, sys: &DelayedSystem, t_end: f64) -> Result<Response> {
         let m = sys.model.n_inputs();
         if m == 0 {
             return Err(Error::DimensionMismatch {
@@ -1405,7 +1323,7 @@ impl Rk4 {
         r: &I,
         x0: &[f64],
         t_end: f64,
-    ) -> Result<DelayedResponse> {
+    ) -> Result<Response> {
         let g = &lp.forward;
         let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
         check_run_dims(n, m, r.n_inputs(), x0)?;
@@ -1416,20 +1334,7 @@ impl Rk4 {
             let ident = StateSpace::from_gain(DMatrix::identity(p, p))?;
             let cl = g.feedback(&ident)?;
             let rr = self.simulate(&cl, r, x0, t_end)?;
-            let mut resp = DelayedResponse {
-                t: rr.times().to_vec(),
-                x: Vec::new(),
-                y: Vec::new(),
-                n_states: n,
-                n_outputs: p,
-            };
-            for i in 0..n {
-                resp.x.extend_from_slice(rr.state(i));
-            }
-            for i in 0..p {
-                resp.y.extend_from_slice(rr.output(i));
-            }
-            return Ok(resp);
+            return Ok(rr);
         }
         if grid.n_steps == 0 {
             return Ok(run_loop(lp, r, x0, grid)?.0);
@@ -1463,13 +1368,7 @@ impl Rk4 {
         let ins = np + 1;
         let ns = grid.n_steps + 1;
         let c = rows(g.c());
-        let mut resp = DelayedResponse {
-            t: Vec::with_capacity(ns),
-            x: vec![0.0; n * ns],
-            y: vec![0.0; p * ns],
-            n_states: n,
-            n_outputs: p,
-        };
+        let mut resp = Response::preallocated(n, p, ns);
         let mut x = vec![0.0; n];
         let mut y = vec![0.0; p];
         for k in 0..ns {
@@ -1508,7 +1407,7 @@ impl Rk4 {
     ///
     /// # Errors
     /// As [`simulate_delay_loop`](Self::simulate_delay_loop).
-    pub fn step_delay_loop(&self, lp: &DelayedLoop, t_end: f64) -> Result<DelayedResponse> {
+    pub fn step_delay_loop(&self, lp: &DelayedLoop, t_end: f64) -> Result<Response> {
         let m = lp.forward.n_inputs();
         self.simulate_delay_loop(
             lp,
@@ -1527,7 +1426,7 @@ fn run_loop<I: Input + ?Sized>(
     r: &I,
     x0: &[f64],
     grid: crate::sim::Grid,
-) -> Result<(DelayedResponse, Vec<f64>, Vec<f64>)> {
+) -> Result<(Response, Vec<f64>, Vec<f64>)> {
     let g = &lp.forward;
     let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
     let dt = grid.dt();
@@ -1536,13 +1435,7 @@ fn run_loop<I: Input + ?Sized>(
     let a = rows(g.a());
     let b = rows(g.b());
     let c = rows(g.c());
-    let mut resp = DelayedResponse {
-        t: Vec::with_capacity(ns),
-        x: vec![0.0; n * ns],
-        y: vec![0.0; p * ns],
-        n_states: n,
-        n_outputs: p,
-    };
+    let mut resp = Response::preallocated(n, p, ns);
     // state and output derivatives at the start (right) and end (left) of every step
     let steps = grid.n_steps.max(1);
     let mut dx0 = vec![0.0; n * steps];
@@ -1571,15 +1464,14 @@ fn run_loop<I: Input + ?Sized>(
             break;
         }
         let t1 = grid.time(k + 1);
-        let stage =
-            |frac: f64, t_in: f64, u: &mut [f64], yd: &mut [f64], resp: &DelayedResponse| {
-                let at = locate(k, frac, shift, t, dt, k);
-                delayed_output(at, resp, ns, &dy0, &dy1, &y_before, dt, yd);
-                r.eval(t_in, u);
-                for (ui, yi) in u.iter_mut().zip(yd.iter()) {
-                    *ui -= yi;
-                }
-            };
+        let stage = |frac: f64, t_in: f64, u: &mut [f64], yd: &mut [f64], resp: &Response| {
+            let at = locate(k, frac, shift, t, dt, k);
+            delayed_output(at, resp, ns, &dy0, &dy1, &y_before, dt, yd);
+            r.eval(t_in, u);
+            for (ui, yi) in u.iter_mut().zip(yd.iter()) {
+                *ui -= yi;
+            }
+        };
         stage(0.0, t, &mut u0, &mut yd, &resp);
         stage(0.5, t + 0.5 * dt, &mut um, &mut yd, &resp);
         stage(1.0, t1.next_down(), &mut u1, &mut yd, &resp);
@@ -1621,7 +1513,7 @@ fn run_loop<I: Input + ?Sized>(
 #[allow(clippy::too_many_arguments)]
 fn delayed_output(
     at: At,
-    resp: &DelayedResponse,
+    resp: &Response,
     ns: usize,
     dy0: &[f64],
     dy1: &[f64],

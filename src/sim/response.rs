@@ -25,10 +25,10 @@ use crate::error::{Error, Result};
 #[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Response {
-    t: Vec<f64>,
+    pub(crate) t: Vec<f64>,
     /// signal-major: state i occupies `x[i * n_samples .. (i + 1) * n_samples]`
-    x: Vec<f64>,
-    y: Vec<f64>,
+    pub(crate) x: Vec<f64>,
+    pub(crate) y: Vec<f64>,
     n_states: usize,
     n_outputs: usize,
     n_samples: usize,
@@ -67,6 +67,19 @@ impl Sink for Recorder<'_> {
 }
 
 impl Response {
+    /// Storage for `ns` samples of `n` states and `p` outputs, to be filled by pushing times
+    /// and writing signal-major states and outputs (used by the exact-delay runs).
+    pub(crate) fn preallocated(n: usize, p: usize, ns: usize) -> Response {
+        Response {
+            t: Vec::with_capacity(ns),
+            x: vec![0.0; n * ns],
+            y: vec![0.0; p * ns],
+            n_states: n,
+            n_outputs: p,
+            n_samples: ns,
+        }
+    }
+
     /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations)
     /// and returns a recorder writing into it.
     pub(crate) fn recorder(&mut self, n: usize, p: usize, ns: usize, every: usize) -> Recorder<'_> {
