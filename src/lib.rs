@@ -16,6 +16,8 @@
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | nonlinear state equations `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | component models: dc motor (4-208), fin servo (4-306), mass-spring (4-300), tanks (4-302), analogies (Table 4-8), quarter car (4-324) | [`models`] |
+//! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
 //!
 //! ## A taste
 //! ```
@@ -35,10 +37,12 @@
 
 pub mod analysis;
 pub mod error;
+pub mod models;
 pub mod poly;
 pub mod sim;
 pub mod ss;
 pub mod tf;
+pub mod units;
 
 pub use error::{Error, Result};
 pub use poly::Poly;
@@ -49,6 +53,12 @@ pub use tf::{FeedbackSign, TransferFunction};
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::error::{Error, Result};
+    pub use crate::models::analogies::{MassSpringDamper, SeriesRlc};
+    pub use crate::models::dc_motor::DcMotor;
+    pub use crate::models::fin_servo::FinServo;
+    pub use crate::models::mass_spring::MassSpring;
+    pub use crate::models::quarter_car::{ActiveQuarterCar, QuarterCar, QuarterCar2Dof};
+    pub use crate::models::tanks::{LiquidTank, PneumaticTank};
     pub use crate::poly::Poly;
     pub use crate::sim::{Dynamics, Scalar};
     pub use crate::ss::StateSpace;
