@@ -15,9 +15,9 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
-//! | nonlinear state equations `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //! | component models: dc motor (4-208), fin servo (4-306), mass-spring (4-300), tanks (4-302), analogies (Table 4-8), quarter car (4-324) | [`models`] |
 //! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
+//! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //!
 //! ## A taste
 //! ```
@@ -52,7 +52,7 @@ pub use tf::{FeedbackSign, TransferFunction};
 /// Re-exports of everything a typical user needs.
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
-    pub use crate::error::{Error, Result};
+    pub use crate::error::Error;
     pub use crate::models::analogies::{MassSpringDamper, SeriesRlc};
     pub use crate::models::dc_motor::DcMotor;
     pub use crate::models::fin_servo::FinServo;
@@ -60,7 +60,7 @@ pub mod prelude {
     pub use crate::models::quarter_car::{ActiveQuarterCar, QuarterCar, QuarterCar2Dof};
     pub use crate::models::tanks::{LiquidTank, PneumaticTank};
     pub use crate::poly::Poly;
-    pub use crate::sim::{Dynamics, Scalar};
+    pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
     pub use crate::tf::{FeedbackSign, TransferFunction};
     pub use nalgebra::{DMatrix, DVector};
