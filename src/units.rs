@@ -52,7 +52,7 @@ pub const KELVIN_PER_RANKINE: f64 = 5.0 / 9.0;
 /// Specific gas constant of dry air in J/(kg K) (= m²/(s² K)): 287.05.
 pub const R_AIR_SI: f64 = 287.05;
 /// Specific gas constant of dry air in ft-lbf/(lbm °R): 53.35, the value the chapter takes
-/// from its reference [1] (Example 4-10-3).
+/// from its reference \[1\] (Example 4-10-3).
 pub const R_AIR_ENGLISH: f64 = 53.35;
 /// The chapter's rounded pound-force, 4.45 N (Example 4-10-3).
 pub const POUND_FORCE_CHAPTER: f64 = 4.45;

@@ -1,0 +1,133 @@
+//! Pneumatic tank (Example 4-10-3) and liquid-level tank (Example 4-10-4).
+
+use dynsys::Error;
+use dynsys::models::tanks::{
+    self, LEVEL, LiquidTank, OUTFLOW, PRESSURE, PneumaticTank, R_AIR_CHAPTER,
+};
+use dynsys::prelude::*;
+use dynsys::units;
+
+#[test]
+fn chapter_arithmetic_4_304_reproduced() {
+    // the chapter's conversion of 53.35 ft-lbf/(lbm R), with its rounded factors, gives its
+    // 88.63 — because it divides by 9/5
+    let r = tanks::chapter_gas_constant_conversion();
+    assert!((r - 88.63).abs() < 0.005, "{r}");
+    // the chapter's tau with that constant: 200 / (88.63 * 298) = 7.57e-3; the chapter
+    // prints 7.5e-3, cutting off the last digit (within one unit of its last place)
+    let tau = PneumaticTank::chapter().time_constant().unwrap();
+    assert!((tau - 200.0 / (88.63 * 298.0)).abs() < 1e-15);
+    assert!((tau - 7.5e-3).abs() < 0.1e-3);
+    assert!((tau - 7.57e-3).abs() < 0.005e-3);
+    assert_eq!(PneumaticTank::chapter().gas_constant, R_AIR_CHAPTER);
+}
+
+#[test]
+fn right_gas_constant_gives_2_34_ms() {
+    // multiplying by 9/5 instead gives the gas constant of dry air
+    let r = units::gas_constant_english_to_si(units::R_AIR_ENGLISH);
+    assert!((r - 287.05).abs() < 0.05, "{r}");
+    // independently: R_air = universal gas constant / molar mass of dry air
+    let r_molar = 8.314_462_618 / 0.028_964_7;
+    assert!((units::R_AIR_SI - r_molar).abs() < 0.01);
+    let tank = PneumaticTank::default();
+    assert_eq!(tank.gas_constant, units::R_AIR_SI);
+    let tau = tank.time_constant().unwrap();
+    assert!((tau - 2.34e-3).abs() < 0.005e-3, "{tau}");
+    // the chapter's factor of (9/5)^2 = 3.24 between the two
+    let ratio = PneumaticTank::chapter().time_constant().unwrap() / tau;
+    assert!((ratio - 3.24).abs() < 0.01, "{ratio}");
+}
+
+#[test]
+fn pneumatic_model_4_302() {
+    let tank = PneumaticTank::default();
+    let tau = tank.time_constant().unwrap();
+    let ss = tank.state_space().unwrap();
+    let want = TransferFunction::new(&[1.0], &[tau, 1.0]).unwrap();
+    assert!(ss.transfer_function(0, 0).unwrap().approx_eq(&want, 1e-12));
+    assert!(tank.transfer_function().unwrap().approx_eq(&want, 1e-15));
+    // step of p_i: p reaches 1 - 1/e after one time constant (RK4 against the exponential)
+    let r = Rk4::new(tau / 1000.0).unwrap().step(&ss, tau).unwrap();
+    let p_end = *r.output(0).last().unwrap();
+    assert!((p_end - (1.0 - (-1.0f64).exp())).abs() < 1e-10);
+    // physics from (4-303): the mass that enters in the first instant, q = (p_i - p)/R,
+    // raises the pressure by R_air T / V per kg
+    let dp_dt0 = ss.b()[(0, 0)]; // for a unit p_i and p = 0
+    let q = 1.0 / tank.resistance;
+    assert!((dp_dt0 - q * tank.gas_constant * tank.temperature / tank.volume).abs() < 1e-12);
+}
+
+#[test]
+fn liquid_tank_tau_is_rc() {
+    let t = LiquidTank::default();
+    let c = t.capacitance().unwrap();
+    assert!((c - t.area / t.gravity).abs() < 1e-15); // C = A / g
+    let tau = t.time_constant().unwrap();
+    assert!((tau - t.resistance * c).abs() < 1e-12);
+    assert!((tau - 100.0).abs() < 1e-9); // the documented default
+    let ss = t.state_space().unwrap();
+    assert!((ss.poles().unwrap()[0].re + 1.0 / tau).abs() < 1e-12);
+    // steady state under an inflow q: outflow = inflow, level = q R / (rho g)
+    let g = ss.dc_gain().unwrap();
+    assert!((g[(OUTFLOW, 0)] - 1.0).abs() < 1e-12);
+    assert!((g[(PRESSURE, 0)] - t.resistance).abs() < 1e-9);
+    assert!((g[(LEVEL, 0)] - t.resistance / (t.density * t.gravity)).abs() < 1e-12);
+    assert!(
+        ss.transfer_function(PRESSURE, 0)
+            .unwrap()
+            .approx_eq(&t.pressure_over_inflow().unwrap(), 1e-12)
+    );
+}
+
+#[test]
+fn bad_parameters_are_rejected() {
+    let p = PneumaticTank::default();
+    for (bad, name) in [
+        (PneumaticTank { volume: 0.0, ..p }, "V (volume)"),
+        (
+            PneumaticTank {
+                temperature: -298.0,
+                ..p
+            },
+            "T (temperature, K)",
+        ),
+        (
+            PneumaticTank {
+                gas_constant: 0.0,
+                ..p
+            },
+            "R_air (gas constant)",
+        ),
+        (
+            PneumaticTank {
+                resistance: f64::NAN,
+                ..p
+            },
+            "R (valve resistance)",
+        ),
+    ] {
+        match bad.state_space() {
+            Err(Error::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: expected InvalidParameter, got {other:?}"),
+        }
+    }
+    let l = LiquidTank::default();
+    for bad in [
+        LiquidTank { area: 0.0, ..l },
+        LiquidTank {
+            gravity: -9.81,
+            ..l
+        },
+        LiquidTank { density: 0.0, ..l },
+        LiquidTank {
+            resistance: -1.0,
+            ..l
+        },
+    ] {
+        assert!(matches!(
+            bad.state_space(),
+            Err(Error::InvalidParameter { .. })
+        ));
+    }
+}
