@@ -1,0 +1,140 @@
+//! The quarter car (Example 4-11-3) over a road bump: the passive 1-DOF suspension (4-323)
+//! against the active one, where the dc motor and rack (4-329) push with
+//! `Va = −(kp z + kd z')`. The bump is one cosine hump of height 5 cm and length 1 s; its
+//! acceleration `a = y''` drives both models (the base acceleration is the input of (4-324)
+//! and the disturbance of (4-328)).
+//!
+//! Run with `cargo run --release --example quarter_car`; writes SVG plots into the folder it
+//! prints. `DYNSYS_FAST=1` shortens the run.
+mod common;
+
+use std::f64::consts::TAU;
+
+use dynsys::models::quarter_car::{ActiveQuarterCar, QuarterCar};
+use dynsys::prelude::*;
+
+const HEIGHT: f64 = 0.05; // m
+const LENGTH: f64 = 1.0; // s
+
+/// Road height y(t): one cosine hump.
+fn road(t: f64) -> f64 {
+    if (0.0..=LENGTH).contains(&t) {
+        0.5 * HEIGHT * (1.0 - (TAU * t / LENGTH).cos())
+    } else {
+        0.0
+    }
+}
+
+/// Base acceleration a = y''(t).
+fn road_acceleration(t: f64) -> f64 {
+    if (0.0..=LENGTH).contains(&t) {
+        0.5 * HEIGHT * (TAU / LENGTH).powi(2) * (TAU * t / LENGTH).cos()
+    } else {
+        0.0
+    }
+}
+
+fn peak_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let dir = common::out_dir("quarter_car");
+    let t_end = if common::fast() { 10.0 } else { 40.0 };
+    let car = QuarterCar::default();
+    let active = ActiveQuarterCar::standard();
+    let (kp, kd) = (20.0, 10.0);
+
+    let passive_ss = car.relative_state_space()?;
+    let active_ss = active.closed_loop_pd(kp, kd)?;
+    let sim = Rk4::new(2e-4)?; // the armature pole is at -Ra/La = -2000 1/s
+    let passive = sim.simulate(&passive_ss, &road_acceleration, &[0.0; 2], t_end)?;
+    let act = sim.simulate(&active_ss, &road_acceleration, &[0.0; 3], t_end)?;
+
+    println!(
+        "passive: m = {} kg, k = {} N/m, c = {} N-s/m: w_n = {:.4} rad/s, zeta = {:.4}",
+        car.m,
+        car.k,
+        car.c,
+        car.natural_frequency()?,
+        car.damping_ratio()?
+    );
+    let slow = active_ss
+        .damp()?
+        .into_iter()
+        .min_by(|a, b| a.wn.total_cmp(&b.wn))
+        .ok_or("no poles")?;
+    println!(
+        "active (kp = {kp} V/m, kd = {kd} V-s/m, r = {} m): slowest pole w_n = {:.4} rad/s, \
+         zeta = {:.4}",
+        active.r, slow.wn, slow.zeta
+    );
+    let z_p = passive.output(0);
+    let z_a = act.output(0);
+    println!(
+        "peak suspension deflection |z|: passive {:.4} m, active {:.4} m",
+        peak_abs(z_p),
+        peak_abs(z_a)
+    );
+    let n = z_p.len();
+    let tail = n - n / 4;
+    println!(
+        "largest |z| over the last quarter of the run: passive {:.2e} m, active {:.2e} m",
+        peak_abs(&z_p[tail..]),
+        peak_abs(&z_a[tail..])
+    );
+    println!(
+        "active: peak armature current {:.3} A, peak voltage {:.3} V",
+        peak_abs(act.output(1)),
+        peak_abs(act.output(2))
+    );
+
+    let t = common::thin(passive.times(), 3000);
+    let ta = common::thin(act.times(), 3000);
+    let y: Vec<f64> = t.iter().map(|&t| road(t)).collect();
+    let zp = common::thin(z_p, 3000);
+    let za = common::thin(z_a, 3000);
+    // absolute body height x = z + y
+    let xp: Vec<f64> = zp.iter().zip(&y).map(|(z, y)| z + y).collect();
+    let ya: Vec<f64> = ta.iter().map(|&t| road(t)).collect();
+    let xa: Vec<f64> = za.iter().zip(&ya).map(|(z, y)| z + y).collect();
+    let va = common::thin(act.output(2), 3000);
+
+    let mut written = Vec::new();
+    written.push(common::plot(
+        &dir,
+        "deflection.svg",
+        "Quarter car over a 5 cm bump: suspension deflection z = x - y",
+        "time t (s)",
+        "deflection z (m)",
+        &[
+            common::Series::new("passive (4-324)", &t, &zp),
+            common::Series::new("active, dc motor + rack, PD (4-329)", &ta, &za),
+        ],
+    )?);
+    written.push(common::plot(
+        &dir,
+        "body.svg",
+        "Quarter car over a 5 cm bump: body height",
+        "time t (s)",
+        "height (m)",
+        &[
+            common::Series::new("road y", &t, &y),
+            common::Series::new("body x, passive", &t, &xp),
+            common::Series::new("body x, active", &ta, &xa),
+        ],
+    )?);
+    written.push(common::plot(
+        &dir,
+        "voltage.svg",
+        "Active quarter car: armature voltage Va = -(kp z + kd z')",
+        "time t (s)",
+        "voltage Va (V)",
+        &[common::Series::new("Va", &ta, &va)],
+    )?);
+    for p in &written {
+        println!("wrote {}", p.display());
+    }
+    println!("output folder: {}", dir.display());
+    Ok(())
+}
