@@ -66,45 +66,46 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let ia_full = common::thin(full.output(IA), 2000);
     let ia_red = common::thin(reduced.output(IA), 2000);
 
-    let mut written = Vec::new();
-    written.push(common::plot(
-        &dir,
-        "speed.svg",
-        "dc motor: speed after a 12 V step",
-        "time t (s)",
-        "speed w_m (rad/s)",
-        &[
-            common::Series::new("full model (4-208)", &tt, &w_full),
-            common::Series::new("La neglected", &tr, &w_red),
-        ],
-    )?);
-    written.push(common::plot(
-        &dir,
-        "angle.svg",
-        "dc motor: angle grows linearly (integrator)",
-        "time t (s)",
-        "angle theta_m (rad)",
-        &[
-            common::Series::new("full model (4-208)", &tt, &th_full),
-            common::Series::new("La neglected", &tr, &th_red),
-            common::Series::new(
-                "asymptote w_ss (t - sum of time constants)",
-                &tt,
-                &asymptote,
-            ),
-        ],
-    )?);
-    written.push(common::plot(
-        &dir,
-        "current.svg",
-        "dc motor: armature current after a 12 V step",
-        "time t (s)",
-        "current i_a (A)",
-        &[
-            common::Series::new("full model (4-208)", &tt, &ia_full),
-            common::Series::new("La neglected (jumps to ea/Ra)", &tr, &ia_red),
-        ],
-    )?);
+    let written = [
+        common::plot(
+            &dir,
+            "speed.svg",
+            "dc motor: speed after a 12 V step",
+            "time t (s)",
+            "speed w_m (rad/s)",
+            &[
+                common::Series::new("full model (4-208)", &tt, &w_full),
+                common::Series::new("La neglected", &tr, &w_red),
+            ],
+        )?,
+        common::plot(
+            &dir,
+            "angle.svg",
+            "dc motor: angle grows linearly (integrator)",
+            "time t (s)",
+            "angle theta_m (rad)",
+            &[
+                common::Series::new("full model (4-208)", &tt, &th_full),
+                common::Series::new("La neglected", &tr, &th_red),
+                common::Series::new(
+                    "asymptote w_ss (t - sum of time constants)",
+                    &tt,
+                    &asymptote,
+                ),
+            ],
+        )?,
+        common::plot(
+            &dir,
+            "current.svg",
+            "dc motor: armature current after a 12 V step",
+            "time t (s)",
+            "current i_a (A)",
+            &[
+                common::Series::new("full model (4-208)", &tt, &ia_full),
+                common::Series::new("La neglected (jumps to ea/Ra)", &tr, &ia_red),
+            ],
+        )?,
+    ];
     for p in &written {
         println!("wrote {}", p.display());
     }

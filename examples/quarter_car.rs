@@ -100,38 +100,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let xa: Vec<f64> = za.iter().zip(&ya).map(|(z, y)| z + y).collect();
     let va = common::thin(act.output(2), 3000);
 
-    let mut written = Vec::new();
-    written.push(common::plot(
-        &dir,
-        "deflection.svg",
-        "Quarter car over a 5 cm bump: suspension deflection z = x - y",
-        "time t (s)",
-        "deflection z (m)",
-        &[
-            common::Series::new("passive (4-324)", &t, &zp),
-            common::Series::new("active, dc motor + rack, PD (4-329)", &ta, &za),
-        ],
-    )?);
-    written.push(common::plot(
-        &dir,
-        "body.svg",
-        "Quarter car over a 5 cm bump: body height",
-        "time t (s)",
-        "height (m)",
-        &[
-            common::Series::new("road y", &t, &y),
-            common::Series::new("body x, passive", &t, &xp),
-            common::Series::new("body x, active", &ta, &xa),
-        ],
-    )?);
-    written.push(common::plot(
-        &dir,
-        "voltage.svg",
-        "Active quarter car: armature voltage Va = -(kp z + kd z')",
-        "time t (s)",
-        "voltage Va (V)",
-        &[common::Series::new("Va", &ta, &va)],
-    )?);
+    let written = [
+        common::plot(
+            &dir,
+            "deflection.svg",
+            "Quarter car over a 5 cm bump: suspension deflection z = x - y",
+            "time t (s)",
+            "deflection z (m)",
+            &[
+                common::Series::new("passive (4-324)", &t, &zp),
+                common::Series::new("active, dc motor + rack, PD (4-329)", &ta, &za),
+            ],
+        )?,
+        common::plot(
+            &dir,
+            "body.svg",
+            "Quarter car over a 5 cm bump: body height",
+            "time t (s)",
+            "height (m)",
+            &[
+                common::Series::new("road y", &t, &y),
+                common::Series::new("body x, passive", &t, &xp),
+                common::Series::new("body x, active", &ta, &xa),
+            ],
+        )?,
+        common::plot(
+            &dir,
+            "voltage.svg",
+            "Active quarter car: armature voltage Va = -(kp z + kd z')",
+            "time t (s)",
+            "voltage Va (V)",
+            &[common::Series::new("Va", &ta, &va)],
+        )?,
+    ];
     for p in &written {
         println!("wrote {}", p.display());
     }
