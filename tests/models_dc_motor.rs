@@ -244,3 +244,20 @@ fn bad_parameters_are_rejected() {
     .to_string();
     assert!(msg.contains("Ra") && msg.contains("-2"), "{msg}");
 }
+
+#[test]
+fn unit_constants_against_their_definitions() {
+    // 1 oz-in = (1/16) lbf * 1 in; 1 ft-lb = 12 * 16 oz-in
+    assert!((units::FT_LB / units::OZ_IN - 192.0).abs() < 1e-9);
+    assert!((units::OZ_IN - 0.007_061_551_8).abs() < 1e-10);
+    assert!((units::FT_LB - 1.355_817_948).abs() < 1e-9);
+    assert!((units::HP_WATTS_MECHANICAL - 745.699_87).abs() < 1e-4);
+    // 3000 rpm = 100 pi rad/s
+    assert!((units::rpm_to_rad_s(3000.0) - 100.0 * std::f64::consts::PI).abs() < 1e-12);
+    // 491.67 R is the ice point, 273.15 K
+    assert!((units::rankine_to_kelvin(491.67) - 273.15).abs() < 1e-9);
+    assert!((units::in_to_m(12.0) - units::ft_to_m(1.0)).abs() < 1e-15);
+    assert!((units::lbf_to_n(1.0) - units::lbm_to_kg(1.0) * 9.806_65).abs() < 1e-12);
+    assert!(units::kb_from_ki_si(f64::NAN).is_err());
+    assert!(units::kb_from_ki_oz_in(f64::INFINITY).is_err());
+}

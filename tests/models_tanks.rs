@@ -131,3 +131,22 @@ fn bad_parameters_are_rejected() {
         ));
     }
 }
+
+#[test]
+fn chapters_inputs_to_example_4_10_3() {
+    // T = 25 C (= 298 K), rounded from 298.15 K
+    assert!((units::celsius_to_kelvin(25.0) - 298.0).abs() < 0.5);
+    assert_eq!(PneumaticTank::default().temperature, 298.0);
+    // the factors the chapter multiplies by are the exact ones rounded to the digits printed
+    assert!((units::POUND_FORCE_CHAPTER - units::POUND_FORCE).abs() < 0.005);
+    assert!((units::POUND_MASS_CHAPTER - units::POUND_MASS).abs() < 0.00005);
+    assert_eq!(units::FOOT, 0.3048);
+    // and 53.35 ft-lbf/(lbm R) back from the SI value, to the digits printed
+    assert!((units::gas_constant_si_to_english(units::R_AIR_SI) - 53.35).abs() < 0.005);
+    // what the slip is: dividing instead of multiplying by 9/5 changes the result by (9/5)^2
+    let right = units::R_AIR_ENGLISH * units::FOOT * units::POUND_FORCE_CHAPTER
+        / units::POUND_MASS_CHAPTER
+        * (9.0 / 5.0);
+    assert!((right / tanks::chapter_gas_constant_conversion() - 3.24).abs() < 1e-12);
+    assert!((right - units::R_AIR_SI).abs() < 0.5);
+}
