@@ -227,3 +227,41 @@ fn bad_parameters_are_rejected() {
         assert!(f.reduced_wn_zeta(k).is_err());
     }
 }
+
+#[test]
+fn mixed_units_are_consistent_with_si() {
+    // the same servo with every torque in N-m: identical dynamics
+    let f = FinServo::default();
+    let si = f.to_si();
+    for k in [1.0, 10.0] {
+        let a = f.forward_path(k).unwrap().transfer_function(0, 0).unwrap();
+        let b = si.forward_path(k).unwrap().transfer_function(0, 0).unwrap();
+        for w in [1.0, 100.0, 3000.0] {
+            let s = Complex64::new(0.0, w);
+            assert!((a.eval(s) - b.eval(s)).norm() < 1e-9 * a.eval(s).norm());
+        }
+    }
+    assert!((si.jt() - units::oz_in_s2_to_kg_m2(f.jt())).abs() < 1e-18);
+    // its motor as a dc motor in SI: the servo's armature and load, without the amplifiers
+    // (K1 = 1, K2 = 0 would make the servo's inner loop the bare motor)
+    let m = f.motor_si().unwrap();
+    let bare = FinServo {
+        k1: 1.0,
+        k2: 0.0,
+        ..si
+    };
+    // angle of the motor shaft per volt: theta_y / (N Ks K) of the bare servo's forward path
+    let g = bare
+        .forward_path(1.0)
+        .unwrap()
+        .transfer_function(0, 0)
+        .unwrap();
+    let theta_m = m.theta_over_ea().unwrap();
+    for w in [1.0, 100.0, 3000.0] {
+        let s = Complex64::new(0.0, w);
+        let via_servo = g.eval(s) / (bare.n * bare.ks);
+        assert!((via_servo - theta_m.eval(s)).norm() < 1e-9 * via_servo.norm());
+    }
+    // Ki = Kb in SI to the digits the chapter prints: power in ~ power out, within 0.1 %
+    assert!((m.electrical_power(1.0, 1.0) / m.mechanical_power(1.0, 1.0) - 1.0).abs() < 1e-3);
+}

@@ -32,8 +32,10 @@ use num_complex::Complex64;
 
 use crate::analysis::second_order;
 use crate::error::{Result, check_non_negative, check_positive};
+use crate::models::dc_motor::DcMotor;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
+use crate::units;
 
 /// Parameters of the fin servo; the [`Default`] is the chapter's list (Example 4-11-1).
 /// The preamplifier gain K is not a parameter: the methods take it, so that w_n, ζ and the
@@ -119,6 +121,41 @@ impl FinServo {
 
     fn check_k(k: f64) -> Result<()> {
         check_positive("K (preamplifier gain)", k)
+    }
+
+    /// The same servo in SI units: Ki in N-m/A, inertias in kg m², frictions in N-m-s
+    /// (each torque-carrying parameter times [`units::OZ_IN`]); Kb stays in V/rad/s. The
+    /// equations are unchanged by this scaling, so every transfer function is the same — the
+    /// chapter's mixed units are consistent.
+    pub fn to_si(&self) -> FinServo {
+        FinServo {
+            ki: units::oz_in_to_n_m(self.ki),
+            jm: units::oz_in_s2_to_kg_m2(self.jm),
+            jl: units::oz_in_s2_to_kg_m2(self.jl),
+            bm: units::oz_in_s_to_n_m_s(self.bm),
+            bl: units::oz_in_s_to_n_m_s(self.bl),
+            ..*self
+        }
+    }
+
+    /// The servo's motor alone as a [`DcMotor`] in SI (see [`to_si`](Self::to_si)), with the
+    /// load reflected through the gear: `Jm → Jt`, `Bm → Bt`.
+    ///
+    /// # Errors
+    /// As [`validate`](Self::validate).
+    pub fn motor_si(&self) -> Result<DcMotor> {
+        self.validate()?;
+        let si = self.to_si();
+        let m = DcMotor {
+            ra: si.ra,
+            la: si.la,
+            ki: si.ki,
+            kb: si.kb,
+            jm: si.jt(),
+            bm: si.bt(),
+        };
+        m.validate()?;
+        Ok(m)
     }
 
     /// Total inertia seen by the motor, `Jt = Jm + N² JL` (4-305).
