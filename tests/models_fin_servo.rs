@@ -175,6 +175,16 @@ fn tachometer_adds_damping() {
     let base = FinServo::default();
     let tach = FinServo { kt: 0.01, ..base };
     let k = 100.0;
+    // critical damping with a weak tachometer: zeta = 1 exactly there, at a higher K
+    let weak = FinServo { kt: 1e-4, ..base };
+    let kc = weak.critical_gain().unwrap();
+    let (_, zc) = weak.reduced_wn_zeta(kc).unwrap();
+    assert!((zc - 1.0).abs() < 1e-9, "K = {kc}: zeta = {zc}");
+    assert!(kc > base.critical_gain().unwrap());
+    // Kt = 0.01 keeps the loop overdamped for every K: zeta(K) >= 1 at its minimum
+    assert!(tach.critical_gain().is_err());
+    let k_min = 0.7224 / (tach.k1 * tach.kt * tach.ki); // where zeta(K) is smallest
+    assert!(tach.reduced_wn_zeta(k_min).unwrap().1 > 1.0);
     let (_, z0) = base.reduced_wn_zeta(k).unwrap();
     let (wn1, z1) = tach.reduced_wn_zeta(k).unwrap();
     // the K K1 Kt Ki term of (4-S-4)

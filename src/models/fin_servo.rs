@@ -360,14 +360,36 @@ impl FinServo {
         second_order(cl.den())
     }
 
-    /// The gain at which the reduced closed loop is critically damped (ζ = 1): a double real
-    /// pole. With the chapter's numbers `361.2² / (4 · 4500)` ≈ 7.25.
+    /// The smallest gain K at which the reduced closed loop is critically damped (ζ = 1, a
+    /// double real pole). With the chapter's numbers (Kt = 0) `361.2² / (4 · 4500)` ≈ 7.25,
+    /// that is `2.692²`. With a tachometer the damping term grows with K too:
+    /// `(D0 + K c1)² = 4 J' c2 K`, `J' = (Ra + K1 K2) Jt`, `D0 = (Ra + K1 K2) Bt + Ki Kb`,
+    /// `c1 = K1 Kt Ki`, `c2 = Ks K1 Ki N`, a quadratic in K.
     ///
     /// # Errors
-    /// As [`validate`](Self::validate).
+    /// As [`validate`](Self::validate); [`crate::Error::Invalid`] if the loop is overdamped
+    /// for every K (a strong tachometer).
     pub fn critical_gain(&self) -> Result<f64> {
-        // zeta(K) = zeta(1) / sqrt(K)  =>  K_crit = zeta(1)^2
-        let (_, z1) = self.reduced_wn_zeta(1.0)?;
-        Ok(z1 * z1)
+        self.validate()?;
+        let jp = (self.ra + self.k1 * self.k2) * self.jt();
+        let d0 = (self.ra + self.k1 * self.k2) * self.bt() + self.ki * self.kb;
+        let c1 = self.k1 * self.kt * self.ki;
+        let c2 = self.ks * self.k1 * self.ki * self.n;
+        if c1 == 0.0 {
+            return Ok(d0 * d0 / (4.0 * jp * c2));
+        }
+        // c1^2 K^2 + (2 d0 c1 - 4 jp c2) K + d0^2 = 0
+        let (a, b, c) = (c1 * c1, 2.0 * d0 * c1 - 4.0 * jp * c2, d0 * d0);
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 || b >= 0.0 {
+            return Err(crate::error::Error::Invalid {
+                what: format!(
+                    "the fin servo with Kt = {} is overdamped for every K: no critical gain",
+                    self.kt
+                ),
+            });
+        }
+        // smaller positive root, in the form that avoids cancellation
+        Ok(2.0 * c / (-b + disc.sqrt()))
     }
 }
