@@ -9,6 +9,8 @@
 //!   `Z = r / (J s² + B s + K) [T − m r A]` with `J = m r² + Jm`, `B = c r² + Bm`,
 //!   `K = k r²` (4-328) — the base acceleration acts as a disturbance torque `m r A`; with the
 //!   armature circuit, (4-329).
+//!   (The chapter's (4-325) prints `c y` on the right where (4-322) has `c y'`; the damper
+//!   acts on the relative velocity, and (4-326) follows only with `c y'`.)
 //! * [`QuarterCar2Dof`]: sprung and unsprung masses on suspension and tyre springs
 //!   (Fig. 4-84 b), driven by the road profile.
 //!
