@@ -18,6 +18,7 @@
 //! | component models: dc motor (4-208), fin servo (4-306), mass-spring (4-300), tanks (4-302), analogies (Table 4-8), quarter car (4-324) | [`models`] |
 //! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //!
 //! ## A taste
 //! ```
@@ -37,6 +38,7 @@
 
 pub mod analysis;
 pub mod error;
+pub mod linearize;
 pub mod models;
 pub mod poly;
 pub mod sim;
@@ -53,6 +55,10 @@ pub use tf::{FeedbackSign, TransferFunction};
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::error::Error;
+    pub use crate::linearize::{
+        Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
+        linearize_trajectory,
+    };
     pub use crate::models::analogies::{MassSpringDamper, SeriesRlc};
     pub use crate::models::dc_motor::DcMotor;
     pub use crate::models::fin_servo::FinServo;
