@@ -1,6 +1,7 @@
 //! The fin position servo of Example 4-11-1: closed-loop unit-step responses for several
 //! preamplifier gains K, third-order model (4-306) against the model with La neglected
-//! (4-S-2), with the step-response figures of each.
+//! (4-S-2), with the step-response figures of each (`Response::step_info`); NaN marks a
+//! figure the run does not show (no peak of an overdamped loop, no settling yet).
 //!
 //! Run with `cargo run --release --example fin_servo`; writes SVG plots into the folder it
 //! prints. `DYNSYS_FAST=1` shortens the run.
@@ -8,38 +9,7 @@ mod common;
 
 use dynsys::models::fin_servo::FinServo;
 use dynsys::prelude::*;
-
-/// Step-response figures from a sampled response and its steady-state value `y_end`:
-/// (overshoot %, peak time, 10-90 % rise time, 2 % settling time); NaN where the run is too
-/// short to see it.
-fn figures(t: &[f64], y: &[f64], y_end: f64) -> (f64, f64, f64, f64) {
-    let (k_peak, y_peak) =
-        y.iter().copied().enumerate().fold(
-            (0, f64::MIN),
-            |(kb, yb), (k, v)| if v > yb { (k, v) } else { (kb, yb) },
-        );
-    let overshoot = 100.0 * (y_peak - y_end).max(0.0) / y_end;
-    let cross = |level: f64| {
-        y.iter()
-            .position(|&v| v >= level * y_end)
-            .map_or(f64::NAN, |k| t[k])
-    };
-    let rise = cross(0.9) - cross(0.1);
-    let settle = match y
-        .iter()
-        .rposition(|&v| (v - y_end).abs() > 0.02 * y_end.abs())
-    {
-        Some(k) if k + 1 < t.len() => t[k + 1],
-        Some(_) => f64::NAN,
-        None => t[0],
-    };
-    let peak_time = if y_peak > y_end && k_peak + 1 < t.len() {
-        t[k_peak]
-    } else {
-        f64::NAN
-    };
-    (overshoot, peak_time, rise, settle)
-}
+use dynsys::sim::StepInfoOptions;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = common::out_dir("fin_servo");
@@ -65,7 +35,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ] {
             let r = sim.step(&model, t_end)?;
             let y_end = model.dc_gain()?[(0, 0)]; // 1: a type-1 loop follows a step
-            let (os, tp, tr, ts) = figures(r.times(), r.output(0), y_end);
+            let info = r.step_info_with(0, Some(y_end), &StepInfoOptions::default())?;
+            let (os, tr, ts) = (info.overshoot, info.rise_time, info.settling_time);
+            // peak time only where there is a peak (above rounding: 0.01 %)
+            let tp = if os > 0.01 { info.peak_time } else { f64::NAN };
             println!(
                 "{k:>8.3} {wn:>9.2} {zeta:>7.4} | {os:>8.2}% {tp:>9.5} {tr:>10.5} {ts:>10.5} | {name}"
             );

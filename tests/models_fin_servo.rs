@@ -275,3 +275,39 @@ fn mixed_units_are_consistent_with_si() {
     // Ki = Kb in SI to the digits the chapter prints: power in ~ power out, within 0.1 %
     assert!((m.electrical_power(1.0, 1.0) / m.mechanical_power(1.0, 1.0) - 1.0).abs() < 1e-3);
 }
+
+#[test]
+fn simulated_step_figures_match_second_order_formulas() {
+    // the reduced closed loop is the standard second-order system: its RK4 step response has
+    // the overshoot exp(-pi zeta / sqrt(1 - zeta^2)) and peak time pi / (w_n sqrt(1 - zeta^2))
+    let f = FinServo::default();
+    for k in [30.0, 100.0] {
+        let (wn, zeta) = f.reduced_wn_zeta(k).unwrap();
+        let cl = f.reduced_closed_loop(k).unwrap();
+        let r = Rk4::new(1e-6).unwrap().step(&cl, 0.05).unwrap();
+        let info = r.step_info_with(0, Some(1.0), &Default::default()).unwrap();
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        let os = 100.0 * (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
+        assert!(
+            (info.overshoot - os).abs() < 1e-3,
+            "K = {k}: {} vs {os}",
+            info.overshoot
+        );
+        let tp = std::f64::consts::PI / wd;
+        assert!(
+            (info.peak_time - tp).abs() < 1e-5,
+            "K = {k}: {} vs {tp}",
+            info.peak_time
+        );
+        // the third-order loop overshoots more (the neglected La adds phase lag)
+        let full = Rk4::new(1e-6)
+            .unwrap()
+            .step(&f.closed_loop(k).unwrap(), 0.05)
+            .unwrap();
+        let os3 = full
+            .step_info_with(0, Some(1.0), &Default::default())
+            .unwrap()
+            .overshoot;
+        assert!(os3 > info.overshoot, "K = {k}: {os3} vs {}", info.overshoot);
+    }
+}
