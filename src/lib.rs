@@ -15,10 +15,20 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
-//! | component models: dc motor (4-208), fin servo (4-306), mass-spring (4-300), tanks (4-302), analogies (Table 4-8), quarter car (4-324) | [`models`] |
 //! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
+//! | example nonlinear systems (4-230), Example 4-9-3 (4-266 … 4-275) | [`models::nonlinear_examples`] |
+//! | saturation nonlinearity (4-S1 … 4-S9) | [`models::saturation`] |
+//! | pendulum, Examples 4-9-1, 4-9-2 (4-241 … 4-265) | [`models::pendulum`] |
+//! | magnetic-levitation ball, Example 4-9-4 (4-276 … 4-286) | [`models::maglev`] |
+//! | sun tracker (4-309 … 4-321) | [`models::sun_tracker`] |
+//! | dc motor (4-200 … 4-217) | [`models::dc_motor`] |
+//! | fin position servo, Example 4-11-1 (4-305 … 4-S-5) | [`models::fin_servo`] |
+//! | mass-spring-friction, Example 4-10-2 (4-292 … 4-301) | [`models::mass_spring`] |
+//! | pneumatic and liquid-level tanks, Examples 4-10-3, 4-10-4 (4-302 … 4-304) | [`models::tanks`] |
+//! | mechanical, fluid, thermal ↔ electrical analogies (4-287 … 4-291, Table 4-8) | [`models::analogies`] |
+//! | quarter car, Example 4-11-3 (4-322 … 4-329) | [`models::quarter_car`] |
 //!
 //! ## A taste
 //! ```
