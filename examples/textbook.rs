@@ -6,13 +6,22 @@
 //! A row is a **check** (the computed value must match the chapter's within the precision
 //! the chapter prints: half a unit of its last digit, unless the row says "exact") or a
 //! **slip** (a place where the chapter and the physics disagree: shown, marked `SLIP`, and
-//! not counted). Exits non-zero if any check misses.
+//! not counted). Exits non-zero if any check misses. Where the chapter prints a formula and
+//! no number (pendulum, maglev, saturation, Example 4-9-3), the row applies the formula to
+//! the model's documented defaults, and the computed value comes from the library's exact
+//! linearisation, equilibrium search or RK4.
 
 use dynsys::Result;
+use dynsys::linearize::{Unknown, equilibrium, linearize};
 use dynsys::models::dc_motor::DcMotor;
 use dynsys::models::fin_servo::FinServo;
+use dynsys::models::maglev::Maglev;
+use dynsys::models::nonlinear_examples::Example4_9_3;
+use dynsys::models::pendulum::Pendulum;
 use dynsys::models::quarter_car::QuarterCar;
+use dynsys::models::saturation::SaturationSystem;
 use dynsys::models::tanks::{self, PneumaticTank};
+use dynsys::sim::{Rk4, Zero};
 use dynsys::units;
 
 enum Kind {
@@ -289,12 +298,154 @@ fn quarter_car(t: &mut Table) -> Result<()> {
     Ok(())
 }
 
+/// The nonlinear models (models-nl): linearised with the library's exact AD Jacobians
+/// (`linearize`) and equilibria (`equilibrium`), compared with the chapter's closed forms on
+/// the models' documented defaults (the chapter prints no numbers for them).
+fn nonlinear(t: &mut Table) -> Result<()> {
+    let p = Pendulum::default();
+    let (g, l) = (p.params().g, p.params().l);
+    let lin = linearize(&p, &[0.0, 0.0], &[0.0])?;
+    t.exact(
+        "4-257",
+        "pendulum a = -g/l at theta = 0",
+        -g / l,
+        lin.a()[(1, 0)],
+    );
+    let w = lin.state_space().poles()?[0].im.abs();
+    t.exact(
+        "4-265",
+        "pendulum w = sqrt(g/l) from the poles",
+        (g / l).sqrt(),
+        w,
+    );
+    // the period measured on an RK4 run of the nonlinear pendulum at 0.01 rad: two upward
+    // zero crossings of theta, interpolated; the true period exceeds 2 pi sqrt(l/g) by
+    // theta0^2/16 = 6e-6 relative, so the row allows 2e-5
+    let period = 2.0 * std::f64::consts::PI * (l / g).sqrt();
+    let run = Rk4::new(1e-4)?.simulate_nonlinear(&p, &Zero(1), &[0.01, 0.0], 2.5 * period)?;
+    let (tt, th) = (run.times(), run.state(0));
+    let ups: Vec<f64> = (1..tt.len())
+        .filter(|&k| th[k - 1] < 0.0 && th[k] >= 0.0)
+        .map(|k| tt[k - 1] + (tt[k] - tt[k - 1]) * (-th[k - 1]) / (th[k] - th[k - 1]))
+        .collect();
+    let measured = if ups.len() >= 2 {
+        ups[1] - ups[0]
+    } else {
+        f64::NAN
+    };
+    t.rows.push(Row {
+        eq: "4-265",
+        what: "pendulum period, RK4 at 0.01 rad (s)".into(),
+        book: period,
+        got: measured,
+        tol: 2e-5 * period,
+        kind: Kind::Check,
+        note: "2 pi sqrt(l/g)",
+    });
+    let inv = linearize(&p, &[std::f64::consts::PI, 0.0], &[0.0])?;
+    t.exact(
+        "4-256",
+        "inverted pendulum a = +g/l",
+        g / l,
+        inv.a()[(1, 0)],
+    );
+    // (4-264) calls theta'' + w^2 sin(theta) = 0 the linearised equation: at theta = 0.5 rad
+    // the linearised model's acceleration is -w^2 theta, not -w^2 sin(theta)
+    let theta = 0.5;
+    let acc_lin = lin.predict_derivative(&[theta, 0.0], &[0.0])?[1];
+    rows_slip_value(
+        t,
+        "4-264",
+        "linearised theta'' at theta = 0.5 rad",
+        -(g / l) * f64::sin(theta),
+        acc_lin,
+        "(4-264) writes sin(theta) where theta is meant",
+    );
+
+    let s = SaturationSystem::new(2.0)?;
+    let at0 = linearize(&s, &[0.0, 0.0], &[])?;
+    t.exact(
+        "4-S9",
+        "saturation a = K at x01 = 0 (K = 2)",
+        2.0,
+        at0.a()[(1, 0)],
+    );
+    let deep = linearize(&s, &[10.0, 0.0], &[])?;
+    t.exact(
+        "4-S8",
+        "saturation a = K e^(-K |x01|), x01 = 10",
+        2.0 * (-20.0f64).exp(),
+        deep.a()[(1, 0)],
+    );
+
+    let ball = Maglev::default();
+    let mp = *ball.params();
+    let x01 = 0.01;
+    let free = [Unknown::State(1), Unknown::State(2), Unknown::Input(0)];
+    let eq = equilibrium(&ball, &[x01, 0.0, 0.05], &[0.5], &free)?;
+    t.exact(
+        "4-284",
+        "maglev i0 = sqrt(M g x01), x01 = 0.01 m (A)",
+        (mp.m * mp.g * x01).sqrt(),
+        eq.state[2],
+    );
+    let a = eq.linearization.a();
+    t.exact("4-285", "maglev A*[2][1] = g/x01", mp.g / x01, a[(1, 0)]);
+    t.exact(
+        "4-285",
+        "maglev A*[2][3] = -2 sqrt(g/(M x01))",
+        -2.0 * (mp.g / (mp.m * x01)).sqrt(),
+        a[(1, 2)],
+    );
+    t.exact("4-285", "maglev A*[3][3] = -R/L", -mp.r / mp.l, a[(2, 2)]);
+    t.exact(
+        "4-286",
+        "maglev B*[3] = 1/L",
+        1.0 / mp.l,
+        eq.linearization.b()[(2, 0)],
+    );
+
+    // Example 4-9-3 on its nominal trajectory x01 = 1 - t, x02 = 1, u0 = 0 (4-275)
+    let tt = 0.25;
+    let x0 = Example4_9_3::nominal_trajectory(tt);
+    let lin = linearize(&Example4_9_3, &x0, &[0.0])?;
+    t.exact("4-275", "Example 4-9-3 A*[1][2] = 2", 2.0, lin.a()[(0, 1)]);
+    t.exact(
+        "4-275",
+        "Example 4-9-3 B*[2] = 1 - t, t = 0.25",
+        1.0 - tt,
+        lin.b()[(1, 0)],
+    );
+    Ok(())
+}
+
+/// A slip row whose chapter value is computed from the chapter's (mis-printed) formula.
+fn rows_slip_value(
+    t: &mut Table,
+    eq: &'static str,
+    what: &str,
+    book: f64,
+    got: f64,
+    why: &'static str,
+) {
+    t.rows.push(Row {
+        eq,
+        what: what.into(),
+        book,
+        got,
+        tol: 1e-12 * book.abs(),
+        kind: Kind::Slip(why),
+        note: "",
+    });
+}
+
 fn main() -> Result<()> {
     let mut t = Table::default();
     dc_motor(&mut t)?;
     fin_servo(&mut t)?;
     tanks(&mut t)?;
     quarter_car(&mut t)?;
+    nonlinear(&mut t)?;
 
     println!(
         "{:<7} {:<42} {:>13} {:>13} {:>9}  mark",
