@@ -15,6 +15,7 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
+//! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
 //! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
@@ -47,6 +48,7 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod delay;
 pub mod error;
 pub mod linearize;
 pub mod models;
@@ -64,6 +66,7 @@ pub use tf::{FeedbackSign, TransferFunction};
 /// Re-exports of everything a typical user needs.
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
+    pub use crate::delay::{DelayedLoop, DelayedSystem};
     pub use crate::error::Error;
     pub use crate::linearize::{
         Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
