@@ -16,6 +16,7 @@
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
+//! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //! | example nonlinear systems (4-230), Example 4-9-3 (4-266 … 4-275) | [`models::nonlinear_examples`] |
@@ -23,6 +24,12 @@
 //! | pendulum, Examples 4-9-1, 4-9-2 (4-241 … 4-265) | [`models::pendulum`] |
 //! | magnetic-levitation ball, Example 4-9-4 (4-276 … 4-286) | [`models::maglev`] |
 //! | sun tracker (4-309 … 4-321) | [`models::sun_tracker`] |
+//! | dc motor (4-200 … 4-217) | [`models::dc_motor`] |
+//! | fin position servo, Example 4-11-1 (4-305 … 4-S-5) | [`models::fin_servo`] |
+//! | mass-spring-friction, Example 4-10-2 (4-292 … 4-301) | [`models::mass_spring`] |
+//! | pneumatic and liquid-level tanks, Examples 4-10-3, 4-10-4 (4-302 … 4-304) | [`models::tanks`] |
+//! | mechanical, fluid, thermal ↔ electrical analogies (4-287 … 4-291, Table 4-8) | [`models::analogies`] |
+//! | quarter car, Example 4-11-3 (4-322 … 4-329) | [`models::quarter_car`] |
 //!
 //! ## A taste
 //! ```
@@ -49,6 +56,7 @@ pub mod poly;
 pub mod sim;
 pub mod ss;
 pub mod tf;
+pub mod units;
 
 pub use error::{Error, Result};
 pub use poly::Poly;
@@ -64,6 +72,12 @@ pub mod prelude {
         Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
         linearize_trajectory,
     };
+    pub use crate::models::analogies::{MassSpringDamper, SeriesRlc};
+    pub use crate::models::dc_motor::DcMotor;
+    pub use crate::models::fin_servo::FinServo;
+    pub use crate::models::mass_spring::MassSpring;
+    pub use crate::models::quarter_car::{ActiveQuarterCar, QuarterCar, QuarterCar2Dof};
+    pub use crate::models::tanks::{LiquidTank, PneumaticTank};
     pub use crate::poly::Poly;
     pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
