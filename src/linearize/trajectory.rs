@@ -6,7 +6,7 @@ use num_dual::Dual64;
 
 use super::{ad_jacobians, check_len, check_matrix};
 use crate::error::{Error, Result, check_finite};
-use crate::sim::{Dynamics, Input, Response, Rk4, Scalar};
+use crate::sim::{Dynamics, Input, Response, Rk4, Rk4Work, Scalar};
 use crate::ss::StateSpace;
 
 /// One classic RK4 step of `dx/dt = f(t, x, u)` from `(t, x)` with step `h`, written over any
@@ -19,8 +19,8 @@ use crate::ss::StateSpace;
 /// x_next = x + h/6 (k1 + 2 k2 + 2 k3 + k4)
 /// ```
 ///
-/// With `f64` this is the arithmetic of [`Rk4::simulate_nonlinear`] (same operations in the
-/// same order). Here until the simulator exposes its own step function.
+/// A copying twin of [`Rk4::step_dynamics`] (which steps in place): with `f64` this is the
+/// arithmetic of [`Rk4::simulate_nonlinear`] (same operations in the same order).
 ///
 /// ```
 /// use dynsys::linearize::rk4_step;
@@ -53,65 +53,17 @@ pub fn rk4_step<D: Dynamics + ?Sized, T: Scalar>(
     check_len("input u_start", u_start.len(), m)?;
     check_len("input u_mid", u_mid.len(), m)?;
     check_len("input u_end", u_end.len(), m)?;
-    let mut work = StepWork::new(n);
-    step_into(model, t, h, x, u_start, u_mid, u_end, x_next, &mut work);
-    Ok(())
-}
-
-/// Scratch vectors of one RK4 step, made once per run.
-struct StepWork<T> {
-    k1: Vec<T>,
-    k2: Vec<T>,
-    k3: Vec<T>,
-    k4: Vec<T>,
-    tmp: Vec<T>,
-}
-
-impl<T: Scalar> StepWork<T> {
-    fn new(n: usize) -> StepWork<T> {
-        let zero = T::from(0.0);
-        StepWork {
-            k1: vec![zero; n],
-            k2: vec![zero; n],
-            k3: vec![zero; n],
-            k4: vec![zero; n],
-            tmp: vec![zero; n],
-        }
-    }
-}
-
-/// The step of [`rk4_step`] without checks or allocation (lengths already validated).
-#[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
-fn step_into<D: Dynamics + ?Sized, T: Scalar>(
-    model: &D,
-    t: f64,
-    h: f64,
-    x: &[T],
-    u_start: &[T],
-    u_mid: &[T],
-    u_end: &[T],
-    x_next: &mut [T],
-    w: &mut StepWork<T>,
-) {
-    let n = x.len();
-    let half = 0.5 * h;
-    model.derivatives(t, x, u_start, &mut w.k1);
-    for i in 0..n {
-        w.tmp[i] = x[i] + w.k1[i] * half;
-    }
-    model.derivatives(t + half, &w.tmp, u_mid, &mut w.k2);
-    for i in 0..n {
-        w.tmp[i] = x[i] + w.k2[i] * half;
-    }
-    model.derivatives(t + half, &w.tmp, u_mid, &mut w.k3);
-    for i in 0..n {
-        w.tmp[i] = x[i] + w.k3[i] * h;
-    }
-    model.derivatives(t + h, &w.tmp, u_end, &mut w.k4);
-    let h6 = h / 6.0;
-    for i in 0..n {
-        x_next[i] = x[i] + (w.k1[i] + w.k2[i] * 2.0 + w.k3[i] * 2.0 + w.k4[i]) * h6;
-    }
+    x_next.copy_from_slice(x);
+    Rk4::step_dynamics(
+        model,
+        t,
+        h,
+        x_next,
+        u_start,
+        u_mid,
+        u_end,
+        &mut Rk4Work::new(n),
+    )
 }
 
 /// A linear time-varying model `dx/dt = A(t) x + B(t) u`, `y = C(t) x + D(t) u`, given by
@@ -533,7 +485,7 @@ pub fn linearize_trajectory<D: Dynamics + ?Sized, I: Input + ?Sized>(
     let mut step_b = Vec::with_capacity(ns.saturating_sub(1));
     let dual = |v: &[f64]| -> Vec<Dual64> { v.iter().map(|&r| Dual64::new(r, 0.0)).collect() };
     let mut xn = vec![Dual64::new(0.0, 0.0); n];
-    let mut work = StepWork::<Dual64>::new(n);
+    let mut work = Rk4Work::<Dual64>::new(n);
     for (k, &t) in times.iter().enumerate().take(ns.saturating_sub(1)) {
         let xk = state_at(k);
         let (ua, um, ub) = (
@@ -553,7 +505,8 @@ pub fn linearize_trajectory<D: Dynamics + ?Sized, I: Input + ?Sized>(
                     v[j - n].eps = 1.0;
                 }
             }
-            step_into(model, t, h, &xd, &uad, &umd, &ubd, &mut xn, &mut work);
+            xn.copy_from_slice(&xd);
+            Rk4::step_dynamics(model, t, h, &mut xn, &uad, &umd, &ubd, &mut work)?;
             for i in 0..n {
                 if j < n {
                     sa[(i, j)] = xn[i].eps;
