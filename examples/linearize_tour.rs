@@ -7,98 +7,13 @@ mod common;
 use dynsys::linearize::{
     Unknown, check_jacobians, compare_linear, equilibrium, linearize, linearize_trajectory, taylor,
 };
+use dynsys::models::maglev::Maglev;
+use dynsys::models::nonlinear_examples::{Example4_9_3, System4_230};
+use dynsys::models::pendulum::Pendulum;
+use dynsys::models::saturation::SaturationSystem;
 use dynsys::prelude::*;
 use dynsys::sim::Zero;
 use num_dual::DualNum;
-
-/// Saturation (4-S1 … 4-S4): x1' = x2, x2' = (1 − e^{−K|x1|}) sgn x1, branch-wise on sgn x1.
-struct Saturation {
-    k: f64,
-}
-impl Dynamics for Saturation {
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn n_inputs(&self) -> usize {
-        0
-    }
-    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
-        dx[0] = x[1];
-        dx[1] = if x[0].re() >= 0.0 {
-            -(-(x[0] * self.k)).exp_m1()
-        } else {
-            (x[0] * self.k).exp_m1()
-        };
-    }
-}
-
-/// (4-230), (4-231): x1' = x1 + x2², x2' = x1 + r.
-struct Example4230;
-impl Dynamics for Example4230 {
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn n_inputs(&self) -> usize {
-        1
-    }
-    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
-        dx[0] = x[0] + x[1] * x[1];
-        dx[1] = x[0] + u[0];
-    }
-}
-
-/// Pendulum (4-253): x1' = x2, x2' = −(g/l) sin x1.
-struct Pendulum {
-    g_over_l: f64,
-}
-impl Dynamics for Pendulum {
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn n_inputs(&self) -> usize {
-        0
-    }
-    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
-        dx[0] = x[1];
-        dx[1] = -(x[0].sin() * self.g_over_l);
-    }
-}
-
-/// Example 4-9-3: x1' = −1/x2² (4-266), x2' = u x1 (4-267).
-struct Ex493;
-impl Dynamics for Ex493 {
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn n_inputs(&self) -> usize {
-        1
-    }
-    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
-        dx[0] = -(x[1] * x[1]).recip();
-        dx[1] = u[0] * x[0];
-    }
-}
-
-/// Maglev ball (4-278 … 4-280): states (y, y', i), input e.
-struct Maglev {
-    m: f64,
-    g: f64,
-    r: f64,
-    l: f64,
-}
-impl Dynamics for Maglev {
-    fn n_states(&self) -> usize {
-        3
-    }
-    fn n_inputs(&self) -> usize {
-        1
-    }
-    fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], u: &[T], dx: &mut [T]) {
-        dx[0] = x[1];
-        dx[1] = T::from(self.g) - x[2] * x[2] / (x[0] * self.m);
-        dx[2] = (u[0] - x[2] * self.r) / self.l;
-    }
-}
 
 fn rel(a: f64, b: f64) -> f64 {
     if a == b {
@@ -114,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     println!("== Saturation (4-S7, 4-S8): a = K e^(-K |x01|)");
     let k = 2.0;
-    let sat = Saturation { k };
+    let sat = SaturationSystem::new(k)?;
     for x01 in [0.0, 0.25, 1.0, 3.0, 10.0] {
         let a = linearize(&sat, &[x01, 0.0], &[])?.a()[(1, 0)];
         let want = k * (-k * x01).exp();
@@ -125,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     println!("\n== Example system (4-230, 4-231) at x0 = (1, 2), r0 = 0");
-    let lin = linearize(&Example4230, &[1.0, 2.0], &[0.0])?;
+    let lin = linearize(&System4_230, &[1.0, 2.0], &[0.0])?;
     println!("  A* (AD) = {}", fmt_matrix(lin.a()));
     println!("  A* closed form [[1, 2 x02], [1, 0]] = [[1, 4], [1, 0]]");
     println!(
@@ -137,16 +52,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         lin.drift()
     );
 
-    println!("\n== Pendulum (4-256, 4-257), g/l = 9.81");
-    let pend = Pendulum { g_over_l: 9.81 };
+    // the model's default: l = 1 m, standard gravity, no friction, torque input held at 0
+    let pend = Pendulum::default();
+    let g_over_l = pend.params().g / pend.params().l;
+    println!("\n== Pendulum (4-256, 4-257), g/l = {g_over_l}");
     for (name, th) in [("theta = 0 ", 0.0), ("theta = pi", std::f64::consts::PI)] {
-        let lin = linearize(&pend, &[th, 0.0], &[])?;
+        let lin = linearize(&pend, &[th, 0.0], &[0.0])?;
         let poles = lin.state_space().poles()?;
         println!(
             "  {name}: A* = {}  a = {:+.15} (closed form -(g/l) cos theta = {:+.15}), poles {}",
             fmt_matrix(lin.a()),
             lin.a()[(1, 0)],
-            -9.81 * th.cos(),
+            -g_over_l * th.cos(),
             poles
                 .iter()
                 .map(|p| format!("{:.4}{:+.4}j", p.re, p.im))
@@ -157,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     println!("\n== Example 4-9-3 along its RK4 trajectory (4-270, 4-271, 4-275)");
     let sim = Rk4::new(0.01)?;
-    let tl = linearize_trajectory(&Ex493, &sim, &|_t: f64| 0.0, &[1.0, 1.0], 1.0)?;
+    let tl = linearize_trajectory(&Example4_9_3, &sim, &|_t: f64| 0.0, &[1.0, 1.0], 1.0)?;
     let (mut ex, mut eb, mut ea) = (0.0f64, 0.0f64, 0.0f64);
     for (kk, &t) in tl.times().iter().enumerate() {
         ex = ex.max((tl.nominal_state(0)[kk] - (1.0 - t)).abs());
@@ -185,16 +102,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         fmt_matrix(&tl.step_b()[0])
     );
 
-    println!("\n== Maglev ball (4-284 … 4-286): M = 0.05 kg, R = 10 ohm, L = 0.5 H, x01 = 0.01 m");
-    let ball = Maglev {
-        m: 0.05,
-        g: 9.80665,
-        r: 10.0,
-        l: 0.5,
-    };
+    let ball_model = Maglev::default();
+    let ball = *ball_model.params();
+    println!(
+        "\n== Maglev ball (4-284 … 4-286): M = {} kg, R = {} ohm, L = {} H, x01 = 0.01 m",
+        ball.m, ball.r, ball.l
+    );
     let x01 = 0.01;
     let free = [Unknown::State(1), Unknown::State(2), Unknown::Input(0)];
-    let eq = equilibrium(&ball, &[x01, 0.0, 1.0], &[0.0], &free)?;
+    let eq = equilibrium(&ball_model, &[x01, 0.0, 1.0], &[0.0], &free)?;
     let i0 = (ball.m * ball.g * x01).sqrt();
     println!(
         "  Newton ({} iterations): i0 = {:.15} A, closed form sqrt(M g x01) = {i0:.15} A; e0 = {:.15} V (R i0 = {:.15})",
@@ -222,7 +138,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "  unstable pole {unstable:.12} (closed form +sqrt(g/x01) = {:.12})",
         (ball.g / x01).sqrt()
     );
-    let check = check_jacobians(&ball, &eq.state, &eq.input)?;
+    let check = check_jacobians(&ball_model, &eq.state, &eq.input)?;
     if let Some(w) = check.worst {
         println!(
             "  check mode: worst AD-vs-central-difference entry {}[{}, {}]: {:e} vs {:e} (scaled error {:.1e})",
@@ -247,7 +163,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     println!("\n== Pendulum: linear (theta = 0) versus nonlinear from rest at theta0, one period");
-    let omega = 9.81f64.sqrt();
+    let omega = g_over_l.sqrt();
     let period = 2.0 * std::f64::consts::PI / omega;
     let h = if fast { 1e-2 } else { 1e-3 };
     let sim = Rk4::new(h)?;
@@ -259,7 +175,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut curves = Vec::new();
     let mut big = None;
     for &a0 in amps {
-        let c = compare_linear(&pend, &sim, &[0.0, 0.0], &[], &[a0, 0.0], &Zero(0), period)?;
+        let c = compare_linear(
+            &pend,
+            &sim,
+            &[0.0, 0.0],
+            &[0.0],
+            &[a0, 0.0],
+            &Zero(1),
+            period,
+        )?;
         println!(
             "  theta0 = {a0:<4} rad: max |theta_lin - theta_nl| = {:.3e} rad = {:6.3} % of theta0 (period formula 0.3009 theta0^2 = {:6.3} %); 1 % (any state) valid until t = {}",
             c.max_deviation(0),
