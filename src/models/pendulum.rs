@@ -50,8 +50,9 @@ use crate::sim::{Dynamics, Scalar};
 use crate::ss::StateSpace;
 
 /// Standard acceleration of gravity, 9.80665 m/s² (exact by definition, CGPM 1901). The chapter
-/// prints no value of `g`; the models of this crate use this one by default.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
+/// prints no value of `g`; the models of this crate use this one by default. The same constant
+/// as [`crate::units::STANDARD_GRAVITY`].
+pub use crate::units::STANDARD_GRAVITY;
 
 /// Parameters of the [`Pendulum`] (SI units).
 ///
