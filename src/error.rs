@@ -112,6 +112,14 @@ pub enum Error {
         /// What was wrong.
         what: String,
     },
+    /// A combinatorial enumeration (loops, paths, loop combinations of Mason's gain formula)
+    /// would exceed its documented limit.
+    TooComplex {
+        /// What was being enumerated.
+        what: String,
+        /// The limit that was exceeded.
+        limit: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -168,6 +176,9 @@ impl fmt::Display for Error {
                 write!(f, "signal `{name}` is driven by more than one output")
             }
             Error::Invalid { what } => write!(f, "{what}"),
+            Error::TooComplex { what, limit } => {
+                write!(f, "too complex: more {what} than the limit of {limit}")
+            }
         }
     }
 }

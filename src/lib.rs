@@ -15,6 +15,8 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
+//! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
+//! | signal-flow graphs, state diagrams, Mason's gain formula (Fig. 4-71, 4-10) | [`sfg`] |
 //! | nonlinear state equations `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //!
 //! ## A taste
@@ -34,8 +36,10 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod connect;
 pub mod error;
 pub mod poly;
+pub mod sfg;
 pub mod sim;
 pub mod ss;
 pub mod tf;
@@ -48,8 +52,10 @@ pub use tf::{FeedbackSign, TransferFunction};
 /// Re-exports of everything a typical user needs.
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
+    pub use crate::connect::{Block, BlockDiagram, connect};
     pub use crate::error::{Error, Result};
     pub use crate::poly::Poly;
+    pub use crate::sfg::{MasonGain, SignalFlowGraph};
     pub use crate::sim::{Dynamics, Scalar};
     pub use crate::ss::StateSpace;
     pub use crate::tf::{FeedbackSign, TransferFunction};

@@ -1,0 +1,400 @@
+//! Block diagrams: interconnection of blocks by named signals.
+//!
+//! The chapter builds every closed loop of its case studies from a block diagram — the dc motor
+//! (Fig. 4-72), the fin servo (Fig. 4-79), the sun tracker (Fig. 4-83), the active quarter car
+//! (Fig. 4-86). Here a diagram is a list of [`Block`]s, each a [`StateSpace`] model (or a
+//! transfer function, a gain, a summing junction) whose inputs and outputs carry **signal
+//! names**. A signal is driven by exactly one block output (or is an external input) and may be
+//! read by any number of block inputs. [`connect`] returns the interconnected [`StateSpace`]
+//! from the external inputs to the outputs you choose, as MATLAB's `connect` and
+//! python-control's `interconnect` do.
+//!
+//! # Method
+//! Stack the blocks block-diagonally (`A_d, B_d, C_d, D_d`; states are the blocks' states in
+//! block order) and write the wiring as one static map from the block outputs `y` and the
+//! external inputs `w` to the block inputs `u`:
+//!
+//! `u = M y + N w`, where `M`, `N` hold a 1 where an input reads a signal.
+//!
+//! With `y = C_d x + D_d u` this gives `(I − D_d M) y = C_d x + D_d N w`, solved once with
+//! `F = (I − D_d M)⁻¹` (an algebraic loop of direct feedthroughs has a unique solution exactly
+//! when that matrix is regular):
+//!
+//! `A = A_d + B_d M F C_d`, `B = B_d (M F D_d N + N)`, and the chosen outputs select rows of
+//! `y = F C_d x + F D_d N w` or of `w`.
+//!
+//! ```
+//! use dynsys::prelude::*;
+//! use dynsys::connect::{connect, Block};
+//! // unity negative feedback around G = 4500 / (s (s + 361.2)), the fin servo with La
+//! // neglected and K = 1 (4-S-2); the closed loop is s^2 + 361.2 s + 4500 (4-S-5)
+//! let g = TransferFunction::new(&[4500.0], &[1.0, 361.2, 0.0])?;
+//! let cl = connect(
+//!     &[Block::sum(&["r", "-y"], "e")?, Block::from_tf(&g, "e", "y")?],
+//!     &["r"],
+//!     &["y", "e"],
+//! )?;
+//! let t = cl.transfer_function(0, 0)?;
+//! assert!(t.approx_eq(&TransferFunction::new(&[4500.0], &[1.0, 361.2, 4500.0])?, 1e-12));
+//! # Ok::<(), dynsys::Error>(())
+//! ```
+
+use std::collections::HashMap;
+
+use nalgebra::DMatrix;
+
+use crate::error::{Error, Result, check_finite};
+use crate::ss::{StateSpace, invert_checked};
+use crate::tf::TransferFunction;
+
+/// One block of a diagram: an LTI model whose inputs and outputs are named signals.
+///
+/// The names are single scalar signals; a MIMO block lists one name per input and per output,
+/// in the order of its model's inputs and outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Block {
+    sys: StateSpace,
+    inputs: Vec<String>,
+    outputs: Vec<String>,
+}
+
+fn check_name(what: &str, name: &str) -> Result<String> {
+    let n = name.trim();
+    if n.is_empty() {
+        return Err(Error::Invalid {
+            what: format!("{what}: a signal name is empty (given `{name}`)"),
+        });
+    }
+    Ok(n.to_string())
+}
+
+impl Block {
+    /// A block of any [`StateSpace`] model; `inputs[j]` names its input `j`, `outputs[i]` its
+    /// output `i`.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if the number of names differs from the model's number of
+    /// inputs or outputs; [`Error::Invalid`] for an empty name.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// use dynsys::connect::Block;
+    /// use nalgebra::dmatrix;
+    /// // J ω' + B ω = T, θ' = ω: one input, two outputs (θ, ω)
+    /// let (j, b) = (2e-4, 0.015);
+    /// let mech = StateSpace::new(
+    ///     dmatrix![0.0, 1.0; 0.0, -b / j],
+    ///     dmatrix![0.0; 1.0 / j],
+    ///     dmatrix![1.0, 0.0; 0.0, 1.0],
+    ///     dmatrix![0.0; 0.0],
+    /// )?;
+    /// let block = Block::new(mech, &["T"], &["theta", "omega"])?;
+    /// assert_eq!(block.outputs(), ["theta", "omega"]);
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn new(sys: StateSpace, inputs: &[&str], outputs: &[&str]) -> Result<Block> {
+        if inputs.len() != sys.n_inputs() {
+            return Err(Error::DimensionMismatch {
+                what: "block input names (one per input of the model)".into(),
+                expected: (sys.n_inputs(), 1),
+                found: (inputs.len(), 1),
+            });
+        }
+        if outputs.len() != sys.n_outputs() {
+            return Err(Error::DimensionMismatch {
+                what: "block output names (one per output of the model)".into(),
+                expected: (sys.n_outputs(), 1),
+                found: (outputs.len(), 1),
+            });
+        }
+        let inputs = inputs
+            .iter()
+            .map(|n| check_name("block input", n))
+            .collect::<Result<Vec<_>>>()?;
+        let outputs = outputs
+            .iter()
+            .map(|n| check_name("block output", n))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Block {
+            sys,
+            inputs,
+            outputs,
+        })
+    }
+
+    /// A SISO block of a proper transfer function (realised by
+    /// [`TransferFunction::to_state_space`]).
+    ///
+    /// # Errors
+    /// [`Error::Improper`] for an improper transfer function (it has no state-space
+    /// realisation: write `K_b s θ` as `K_b ω` with ω an output of the mechanical block);
+    /// [`Error::Invalid`] for an empty name.
+    pub fn from_tf(g: &TransferFunction, input: &str, output: &str) -> Result<Block> {
+        Block::new(g.to_state_space()?, &[input], &[output])
+    }
+
+    /// A static gain `output = k · input`.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] if `k` is not finite; [`Error::Invalid`] for an empty name.
+    pub fn gain(k: f64, input: &str, output: &str) -> Result<Block> {
+        check_finite("block gain", &[k])?;
+        Block::new(
+            StateSpace::from_gain(DMatrix::from_element(1, 1, k))?,
+            &[input],
+            &[output],
+        )
+    }
+
+    /// A summing junction `output = ± in1 ± in2 …`: each term is a signal name with an optional
+    /// leading `+` or `-` (`+` if none), e.g. `Block::sum(&["r", "-y"], "e")` for `e = r − y`.
+    ///
+    /// # Errors
+    /// [`Error::Empty`] for no terms; [`Error::Invalid`] for a term without a name.
+    pub fn sum(terms: &[&str], output: &str) -> Result<Block> {
+        if terms.is_empty() {
+            return Err(Error::Empty {
+                what: format!("terms of the summing junction `{output}`"),
+            });
+        }
+        let mut names = Vec::with_capacity(terms.len());
+        let mut signs = Vec::with_capacity(terms.len());
+        for t in terms {
+            let t = t.trim();
+            let (sign, rest) = if let Some(r) = t.strip_prefix('-') {
+                (-1.0, r)
+            } else if let Some(r) = t.strip_prefix('+') {
+                (1.0, r)
+            } else {
+                (1.0, t)
+            };
+            let name = rest.trim();
+            if name.is_empty() {
+                return Err(Error::Invalid {
+                    what: format!("summing junction `{output}`: term `{t}` has no signal name"),
+                });
+            }
+            names.push(name);
+            signs.push(sign);
+        }
+        let d = DMatrix::from_row_slice(1, signs.len(), &signs);
+        Block::new(StateSpace::from_gain(d)?, &names, &[output])
+    }
+
+    /// The block's model.
+    pub fn system(&self) -> &StateSpace {
+        &self.sys
+    }
+
+    /// Names of the block's inputs, in the model's input order.
+    pub fn inputs(&self) -> &[String] {
+        &self.inputs
+    }
+
+    /// Names of the block's outputs, in the model's output order.
+    pub fn outputs(&self) -> &[String] {
+        &self.outputs
+    }
+}
+
+/// A block diagram under construction: blocks added one by one, then [`connect`](Self::connect)ed.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use dynsys::connect::{Block, BlockDiagram};
+/// // dc motor, Fig. 4-72: back emf Kb ω fed back to the armature voltage
+/// let (ra, la, ki, kb, jm, bm) = (1.2, 0.002, 0.05, 0.05, 5e-5, 1e-4);
+/// let s = TransferFunction::s();
+/// let mut diagram = BlockDiagram::new();
+/// diagram
+///     .add(Block::sum(&["ea", "-eb"], "v")?)
+///     .add(Block::from_tf(&(1.0 / (la * &s + ra)), "v", "ia")?)
+///     .add(Block::gain(ki, "ia", "tm")?)
+///     .add(Block::sum(&["tm", "-tl"], "t")?)
+///     .add(Block::from_tf(&(1.0 / (jm * &s + bm)), "t", "wm")?)
+///     .add(Block::from_tf(&TransferFunction::integrator(), "wm", "theta")?)
+///     .add(Block::gain(kb, "wm", "eb")?);
+/// let motor = diagram.connect(&["ea", "tl"], &["theta"])?;
+/// let want = TransferFunction::new(              // (4-209)
+///     &[ki],
+///     &[la * jm, ra * jm + bm * la, kb * ki + ra * bm, 0.0],
+/// )?;
+/// assert!(motor.transfer_function(0, 0)?.approx_eq(&want, 1e-9));
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BlockDiagram {
+    blocks: Vec<Block>,
+}
+
+impl BlockDiagram {
+    /// An empty diagram.
+    pub fn new() -> BlockDiagram {
+        BlockDiagram::default()
+    }
+
+    /// Adds a block; returns the diagram for chaining.
+    pub fn add(&mut self, block: Block) -> &mut BlockDiagram {
+        self.blocks.push(block);
+        self
+    }
+
+    /// The blocks, in the order added (the order of the interconnection's states).
+    pub fn blocks(&self) -> &[Block] {
+        &self.blocks
+    }
+
+    /// The interconnected model from `inputs` to `outputs`; see [`connect`].
+    ///
+    /// # Errors
+    /// As [`connect`].
+    pub fn connect(&self, inputs: &[&str], outputs: &[&str]) -> Result<StateSpace> {
+        connect(&self.blocks, inputs, outputs)
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Driver {
+    External(usize),
+    Block(usize),
+}
+
+/// Interconnects `blocks` by their signal names and returns the [`StateSpace`] model from the
+/// external `inputs` to the `outputs` (computed in state space, MIMO; see the
+/// [module docs](self) for the method).
+///
+/// * Every signal is driven once: by one block output or by being an external input.
+/// * Every block input must read a driven signal.
+/// * An output may be any signal (a block output or an external input); names may repeat.
+/// * The states are the blocks' states, block after block in the order given.
+///
+/// # Errors
+/// * [`Error::DuplicateSignal`] if a signal is driven twice (two block outputs of that name,
+///   a block output that is also listed as an external input, or an input listed twice);
+/// * [`Error::UnknownSignal`] if a block input or a requested output names a signal nobody
+///   drives, or an external input is read by no block and is no requested output (a typo);
+/// * [`Error::AlgebraicLoop`] if `I − D_d M` is singular: a loop of direct feedthroughs
+///   without a unique solution; the message lists the signals on algebraic loops;
+/// * [`Error::Invalid`] for an empty name.
+///
+/// Size mismatches between a block's model and its names are caught by [`Block::new`]
+/// ([`Error::DimensionMismatch`]).
+pub fn connect(blocks: &[Block], inputs: &[&str], outputs: &[&str]) -> Result<StateSpace> {
+    let mut driver: HashMap<String, Driver> = HashMap::new();
+    for (j, name) in inputs.iter().enumerate() {
+        let name = check_name("external input", name)?;
+        if driver.insert(name.clone(), Driver::External(j)).is_some() {
+            return Err(Error::DuplicateSignal { name });
+        }
+    }
+    let mut signal_names = Vec::new();
+    for b in blocks {
+        for name in &b.outputs {
+            if driver.contains_key(name) {
+                return Err(Error::DuplicateSignal { name: name.clone() });
+            }
+            driver.insert(name.clone(), Driver::Block(signal_names.len()));
+            signal_names.push(name.clone());
+        }
+    }
+    let n: usize = blocks.iter().map(|b| b.sys.n_states()).sum();
+    let mb: usize = blocks.iter().map(|b| b.sys.n_inputs()).sum();
+    let pb = signal_names.len();
+    let me = inputs.len();
+    let po = outputs.len();
+
+    let mut ad = DMatrix::<f64>::zeros(n, n);
+    let mut bd = DMatrix::<f64>::zeros(n, mb);
+    let mut cd = DMatrix::<f64>::zeros(pb, n);
+    let mut dd = DMatrix::<f64>::zeros(pb, mb);
+    let mut m = DMatrix::<f64>::zeros(mb, pb);
+    let mut nm = DMatrix::<f64>::zeros(mb, me);
+    let mut used = vec![false; me];
+    let (mut xo, mut uo, mut yo) = (0, 0, 0);
+    for b in blocks {
+        let s = &b.sys;
+        let (nx, nu, ny) = (s.n_states(), s.n_inputs(), s.n_outputs());
+        ad.view_mut((xo, xo), (nx, nx)).copy_from(s.a());
+        bd.view_mut((xo, uo), (nx, nu)).copy_from(s.b());
+        cd.view_mut((yo, xo), (ny, nx)).copy_from(s.c());
+        dd.view_mut((yo, uo), (ny, nu)).copy_from(s.d());
+        for (j, name) in b.inputs.iter().enumerate() {
+            match driver.get(name) {
+                None => return Err(Error::UnknownSignal { name: name.clone() }),
+                Some(Driver::Block(k)) => m[(uo + j, *k)] = 1.0,
+                Some(Driver::External(k)) => {
+                    nm[(uo + j, *k)] = 1.0;
+                    used[*k] = true;
+                }
+            }
+        }
+        xo += nx;
+        uo += nu;
+        yo += ny;
+    }
+    let mut sy = DMatrix::<f64>::zeros(po, pb);
+    let mut sw = DMatrix::<f64>::zeros(po, me);
+    for (i, name) in outputs.iter().enumerate() {
+        let name = check_name("requested output", name)?;
+        match driver.get(&name) {
+            None => return Err(Error::UnknownSignal { name }),
+            Some(Driver::Block(k)) => sy[(i, *k)] = 1.0,
+            Some(Driver::External(k)) => {
+                sw[(i, *k)] = 1.0;
+                used[*k] = true;
+            }
+        }
+    }
+    if let Some(j) = used.iter().position(|u| !u) {
+        return Err(Error::UnknownSignal {
+            name: format!(
+                "{} (an external input that no block reads)",
+                inputs[j].trim()
+            ),
+        });
+    }
+
+    let dm = &dd * &m;
+    let e = DMatrix::<f64>::identity(pb, pb) - &dm;
+    let f = invert_checked(e).ok_or_else(|| Error::AlgebraicLoop {
+        what: format!(
+            "I − D M is singular in connect; signals on algebraic loops: {}",
+            algebraic_loop_signals(&dm, &signal_names).join(", ")
+        ),
+    })?;
+    let fc = &f * &cd;
+    let fdn = &f * &dd * &nm;
+    let a = &ad + &bd * &m * &fc;
+    let b = &bd * (&m * &fdn + &nm);
+    let c = &sy * &fc;
+    let d = &sy * &fdn + &sw;
+    StateSpace::new(a, b, c, d)
+}
+
+/// Names of the signals that lie on a cycle of direct feedthroughs (`DM` as an adjacency
+/// matrix: `y_l` depends directly on `y_k` if `(DM)_{lk} ≠ 0`).
+#[allow(clippy::needless_range_loop)] // Floyd–Warshall reads best with indices
+fn algebraic_loop_signals(dm: &DMatrix<f64>, names: &[String]) -> Vec<String> {
+    let p = names.len();
+    let mut reach = vec![vec![false; p]; p];
+    for (k, row) in reach.iter_mut().enumerate() {
+        for (l, r) in row.iter_mut().enumerate() {
+            *r = dm[(l, k)] != 0.0;
+        }
+    }
+    for via in 0..p {
+        for from in 0..p {
+            if reach[from][via] {
+                for to in 0..p {
+                    if reach[via][to] {
+                        reach[from][to] = true;
+                    }
+                }
+            }
+        }
+    }
+    (0..p)
+        .filter(|&k| reach[k][k])
+        .map(|k| names[k].clone())
+        .collect()
+}
