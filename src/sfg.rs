@@ -142,10 +142,26 @@ impl Path {
     }
 }
 
-/// One line `(num) / (den)` for a transfer function (its own `Display` uses three lines).
+/// One line `(num) / (den)` for a transfer function (its own `Display` uses three lines),
+/// coefficients shown to 10 significant digits (the value itself is not rounded).
+///
+/// ```
+/// use dynsys::prelude::*;
+/// let g = TransferFunction::new(&[9.0], &[0.1 + 0.2, 0.0])?;
+/// assert_eq!(dynsys::sfg::one_line(&g), "(9) / (0.3 s)");
+/// # Ok::<(), dynsys::Error>(())
+/// ```
 pub fn one_line(g: &TransferFunction) -> String {
-    let n = g.num().to_string();
-    let d = g.den().to_string();
+    let show = |p: &Poly| {
+        let c: Vec<f64> = p
+            .coeffs()
+            .iter()
+            .map(|&x| format!("{x:.9e}").parse::<f64>().unwrap_or(x))
+            .collect();
+        Poly::new(&c).map_or_else(|_| p.to_string(), |q| q.to_string())
+    };
+    let n = show(g.num());
+    let d = show(g.den());
     if d == "1" {
         n
     } else {

@@ -25,7 +25,7 @@ fn worst(a: &TransferFunction, b: &TransferFunction) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn find<'a>(loops: &'a [Path], nodes: &[&str]) -> usize {
+fn find(loops: &[Path], nodes: &[&str]) -> usize {
     loops
         .iter()
         .position(|l| {
