@@ -8,6 +8,7 @@
 //! Ra = 1.2 Ω, La = 0.002 H, Ki = Kb = 0.05 (SI), Jm = 5e-5 kg-m², Bm = 1e-4 N-m-s. The fin
 //! servo uses the chapter's values (Example 4-11-1) with K = 1.
 
+use dynsys::Result;
 use dynsys::prelude::*;
 use dynsys::sfg::one_line;
 

@@ -17,7 +17,7 @@
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
 //! | signal-flow graphs, state diagrams, Mason's gain formula (Fig. 4-71, 4-10) | [`sfg`] |
-//! | nonlinear state equations `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //!
 //! ## A taste
 //! ```
@@ -53,10 +53,10 @@ pub use tf::{FeedbackSign, TransferFunction};
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::connect::{Block, BlockDiagram, connect};
-    pub use crate::error::{Error, Result};
+    pub use crate::error::Error;
     pub use crate::poly::Poly;
     pub use crate::sfg::{MasonGain, SignalFlowGraph};
-    pub use crate::sim::{Dynamics, Scalar};
+    pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
     pub use crate::tf::{FeedbackSign, TransferFunction};
     pub use nalgebra::{DMatrix, DVector};
