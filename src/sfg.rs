@@ -732,16 +732,38 @@ impl SignalFlowGraph {
         for &e in rel {
             den = &den * self.branches[e].gain.den();
         }
+        let nums: Vec<(&Poly, Poly)> = rel
+            .iter()
+            .map(|&e| {
+                let n = self.branches[e].gain.num();
+                (n, abs(n))
+            })
+            .collect();
+        let dens: Vec<(&Poly, Poly)> = rel
+            .iter()
+            .map(|&e| {
+                let d = self.branches[e].gain.den();
+                (d, abs(d))
+            })
+            .collect();
+        let mut in_term = vec![false; self.branches.len()];
         let mut acc: Vec<f64> = Vec::new(); // low power first
         let mut mag: Vec<f64> = Vec::new();
         for (sg, t) in terms {
+            for &e in t {
+                in_term[e] = true;
+            }
             let mut p = Poly::constant(*sg);
             let mut q = Poly::constant(1.0);
-            for &e in rel {
-                let g = &self.branches[e].gain;
-                let f = if t.contains(&e) { g.num() } else { g.den() };
-                p = &p * f;
-                q = &q * &abs(f);
+            for (k, &e) in rel.iter().enumerate() {
+                let (f, fa) = if in_term[e] { &nums[k] } else { &dens[k] };
+                if f.degree() > 0 || f.coeff(0) != 1.0 {
+                    p = &p * *f;
+                    q = &q * fa;
+                }
+            }
+            for &e in t {
+                in_term[e] = false;
             }
             let deg = p.degree().max(q.degree());
             if acc.len() <= deg {
