@@ -279,6 +279,29 @@ enum Driver {
 ///
 /// Size mismatches between a block's model and its names are caught by [`Block::new`]
 /// ([`Error::DimensionMismatch`]).
+///
+/// ```
+/// use dynsys::prelude::*;
+/// // a loop with a reference r and a load disturbance d: two inputs, two outputs
+/// let plant = TransferFunction::new(&[1.0], &[1.0, 2.0, 0.0])?;   // 1 / (s (s + 2))
+/// let cl = connect(
+///     &[
+///         Block::sum(&["r", "-y"], "e")?,
+///         Block::gain(8.0, "e", "u")?,
+///         Block::sum(&["u", "-d"], "f")?,
+///         Block::from_tf(&plant, "f", "y")?,
+///     ],
+///     &["r", "d"],
+///     &["y", "e"],
+/// )?;
+/// assert_eq!((cl.n_inputs(), cl.n_outputs(), cl.n_states()), (2, 2, 2));
+/// // y/r = 8 / (s² + 2 s + 8), y/d = −1 / (s² + 2 s + 8)
+/// let den = [1.0, 2.0, 8.0];
+/// assert!(cl.transfer_function(0, 0)?.approx_eq(&TransferFunction::new(&[8.0], &den)?, 1e-12));
+/// assert!(cl.transfer_function(0, 1)?.approx_eq(&TransferFunction::new(&[-1.0], &den)?, 1e-12));
+/// assert!(cl.dc_gain()?[(1, 0)].abs() < 1e-12);                  // no steady-state error
+/// # Ok::<(), dynsys::Error>(())
+/// ```
 pub fn connect(blocks: &[Block], inputs: &[&str], outputs: &[&str]) -> Result<StateSpace> {
     let mut driver: HashMap<String, Driver> = HashMap::new();
     for (j, name) in inputs.iter().enumerate() {

@@ -792,6 +792,12 @@ impl SignalFlowGraph {
     /// the order inputs, states, derivatives, outputs, so
     /// [`to_state_space`](Self::to_state_space) gives back the model with the same states.
     ///
+    /// Mason's formula on this graph expands `det(sI − A)` term by term: a dense model with
+    /// `n` states has `Σ_k C(n, k) (k − 1)!` loops and, from an input with a feedthrough to an
+    /// output, `1 + Σ_k n!/(n − k)!` forward paths (89 loops and 326 paths for n = 5; 13 700
+    /// paths for n = 7), so dense models beyond 6 states exceed [`MAX_FORWARD_PATHS`]; use
+    /// [`StateSpace::transfer_function`] for those.
+    ///
     /// ```
     /// use dynsys::prelude::*;
     /// use dynsys::sfg::SignalFlowGraph;
