@@ -697,3 +697,40 @@ fn sun_tracker_linearised_loop() {
     assert_eq!(m.loops().len(), 3); // tachometer, back emf, the outer loop; all touch at wm
     assert!(worst_tf(&|s| p.closed(s), m.gain()) < TOL);
 }
+
+#[test]
+fn dc_motor_position_loop_with_the_mimo_model() {
+    // The two-input model (4-208) as one MIMO block in a proportional position loop
+    // ea = Kp (θr − θm), TL kept as an input: Θm/Θr = Kp G / (1 + Kp G) with G = (4-209),
+    // and Θm/TL = G_TL / (1 + Kp G) (the loop divides every path by the same 1 + Kp G).
+    let m = &MOTOR;
+    let kp = 3.0;
+    let cl = connect(
+        &[
+            Block::sum(&["theta_r", "-theta"], "err").unwrap(),
+            Block::gain(kp, "err", "ea").unwrap(),
+            Block::new(m.state_space(), &["ea", "tl"], &["ia", "wm", "theta"]).unwrap(),
+        ],
+        &["theta_r", "tl"],
+        &["theta", "ia"],
+    )
+    .unwrap();
+    let t_r = |s: Complex64| kp * m.theta_ea(s) / (1.0 + kp * m.theta_ea(s));
+    let t_l = |s: Complex64| m.theta_tl(s) / (1.0 + kp * m.theta_ea(s));
+    assert!(worst_ss(&t_r, &cl, 0, 0) < TOL);
+    assert!(worst_ss(&t_l, &cl, 0, 1) < TOL);
+    // Mason on the state diagram of Fig. 4-71 with the loop drawn in
+    let mut g = m.state_diagram();
+    g.add_branch("theta_r", "ea", kp).unwrap();
+    g.add_branch("theta", "ea", -kp).unwrap();
+    let mr = g.mason("theta_r", "theta").unwrap();
+    assert_eq!(mr.loops().len(), 4); // the three of Fig. 4-71 and the position loop
+    assert!(worst_tf(&t_r, mr.gain()) < TOL);
+    assert!(worst_tf(&t_l, &g.gain("tl", "theta").unwrap()) < TOL);
+    // and the state diagram with the loop is still a state diagram: same model
+    let ss = g
+        .to_state_space(&["theta_r", "tl"], &["theta", "ia"])
+        .unwrap();
+    assert!(worst_ss(&t_r, &ss, 0, 0) < TOL);
+    assert!(worst_ss(&t_l, &ss, 0, 1) < TOL);
+}
