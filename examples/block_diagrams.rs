@@ -50,24 +50,6 @@ fn main() -> Result<()> {
     let (jm, jl, bm, bl, n) = (0.0001, 0.01, 0.005, 1.0, 0.1);
     let (jt, bt) = (jm + n * n * jl, bm + n * n * bl); // (4-305)
     let s = TransferFunction::s();
-    let mut fin = SignalFlowGraph::new();
-    fin.add_branch("θr", "θe", 1.0)?;
-    fin.add_branch("θe", "e2", ks)?;
-    fin.add_branch("e2", "e4", k)?;
-    fin.add_branch("e4", "v", k1)?;
-    fin.add_branch("v", "ia", 1.0 / (la * &s + ra))?;
-    fin.add_branch("ia", "ωm", ki / (jt * &s + bt))?;
-    fin.add_branch("ωm", "θy", n / &s)?;
-    fin.add_branch("ωm", "e2", -kt)?;
-    fin.add_branch("ia", "e4", -k2)?;
-    fin.add_branch("ωm", "v", -kb)?;
-    fin.add_branch("θy", "θe", -1.0)?;
-
-    println!("\n== fin servo, unity feedback (Fig. 4-79), K = {k}\n");
-    let m = fin.mason("θr", "θy")?;
-    println!("{m}\n");
-
-    // the forward path G = Θy/Θe (4-306) by named-signal interconnection
     let blocks = |closed: bool| -> Result<Vec<Block>> {
         let mut b = vec![
             Block::gain(ks, "θe", "e1")?,
@@ -90,6 +72,14 @@ fn main() -> Result<()> {
         }
         Ok(b)
     };
+
+    println!(
+        "\n== fin servo, unity feedback (Fig. 4-79), K = {k}: the block diagram read as a signal-flow graph\n"
+    );
+    let fin = BlockDiagram::from_blocks(blocks(true)?).to_signal_flow_graph()?;
+    let m = fin.mason("θr", "θy")?;
+    println!("{m}\n");
+
     let g = connect(&blocks(false)?, &["θe"], &["θy"])?.transfer_function(0, 0)?;
     println!(
         "forward path G(s) = Θy/Θe by connect (4-306): {}\n",

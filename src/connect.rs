@@ -44,6 +44,7 @@ use std::collections::HashMap;
 use nalgebra::DMatrix;
 
 use crate::error::{Error, Result, check_finite};
+use crate::sfg::SignalFlowGraph;
 use crate::ss::{StateSpace, invert_checked};
 use crate::tf::TransferFunction;
 
@@ -56,6 +57,9 @@ pub struct Block {
     sys: StateSpace,
     inputs: Vec<String>,
     outputs: Vec<String>,
+    /// The exact gains `[output][input]` when the block was made from them (transfer
+    /// function, gain, summing junction), for [`BlockDiagram::to_signal_flow_graph`].
+    gains: Option<Vec<Vec<TransferFunction>>>,
 }
 
 fn check_name(what: &str, name: &str) -> Result<String> {
@@ -119,7 +123,13 @@ impl Block {
             sys,
             inputs,
             outputs,
+            gains: None,
         })
+    }
+
+    fn with_gains(mut self, gains: Vec<Vec<TransferFunction>>) -> Block {
+        self.gains = Some(gains);
+        self
     }
 
     /// A SISO block of a proper transfer function (realised by
@@ -130,7 +140,7 @@ impl Block {
     /// realisation: write `K_b s θ` as `K_b ω` with ω an output of the mechanical block);
     /// [`Error::Invalid`] for an empty name.
     pub fn from_tf(g: &TransferFunction, input: &str, output: &str) -> Result<Block> {
-        Block::new(g.to_state_space()?, &[input], &[output])
+        Ok(Block::new(g.to_state_space()?, &[input], &[output])?.with_gains(vec![vec![g.clone()]]))
     }
 
     /// A static gain `output = k · input`.
@@ -139,11 +149,12 @@ impl Block {
     /// [`Error::NonFinite`] if `k` is not finite; [`Error::Invalid`] for an empty name.
     pub fn gain(k: f64, input: &str, output: &str) -> Result<Block> {
         check_finite("block gain", &[k])?;
-        Block::new(
+        Ok(Block::new(
             StateSpace::from_gain(DMatrix::from_element(1, 1, k))?,
             &[input],
             &[output],
-        )
+        )?
+        .with_gains(vec![vec![TransferFunction::gain(k)]]))
     }
 
     /// A summing junction `output = ± in1 ± in2 …`: each term is a signal name with an optional
@@ -178,7 +189,8 @@ impl Block {
             signs.push(sign);
         }
         let d = DMatrix::from_row_slice(1, signs.len(), &signs);
-        Block::new(StateSpace::from_gain(d)?, &names, &[output])
+        let gains = vec![signs.iter().map(|&g| TransferFunction::gain(g)).collect()];
+        Ok(Block::new(StateSpace::from_gain(d)?, &names, &[output])?.with_gains(gains))
     }
 
     /// The block's model.
@@ -242,6 +254,59 @@ impl BlockDiagram {
     /// The blocks, in the order added (the order of the interconnection's states).
     pub fn blocks(&self) -> &[Block] {
         &self.blocks
+    }
+
+    /// A diagram of the given blocks.
+    pub fn from_blocks(blocks: Vec<Block>) -> BlockDiagram {
+        BlockDiagram { blocks }
+    }
+
+    /// The diagram as a signal-flow graph, for Mason's gain formula (the chapter applies it
+    /// to the block diagram of Fig. 4-79 to get (4-306)): one node per signal, and for each
+    /// block one branch per (input, output) pair, from the input's signal to the output's,
+    /// with the block's transfer function as gain. Blocks made by [`Block::from_tf`],
+    /// [`Block::gain`] and [`Block::sum`] keep their exact gains (zero gains included, so a
+    /// tachometer with Kt = 0 still shows as a loop of gain 0); blocks made by [`Block::new`]
+    /// contribute [`StateSpace::transfer_function`] of each pair, and pairs whose transfer
+    /// function is zero get no branch. Nodes are created in block order.
+    ///
+    /// # Errors
+    /// As [`StateSpace::transfer_function`] for [`Block::new`] blocks.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// let g = TransferFunction::new(&[4500.0], &[1.0, 361.2, 0.0])?;
+    /// let mut d = BlockDiagram::new();
+    /// d.add(Block::sum(&["r", "-y"], "e")?).add(Block::from_tf(&g, "e", "y")?);
+    /// let m = d.to_signal_flow_graph()?.mason("r", "y")?;
+    /// assert_eq!(m.loops().len(), 1);
+    /// let want = TransferFunction::new(&[4500.0], &[1.0, 361.2, 4500.0])?;   // (4-S-5)
+    /// assert!(m.gain().approx_eq(&want, 1e-12));
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn to_signal_flow_graph(&self) -> Result<SignalFlowGraph> {
+        let mut g = SignalFlowGraph::new();
+        for b in &self.blocks {
+            for name in b.inputs.iter().chain(&b.outputs) {
+                g.add_node(name)?;
+            }
+            for (i, out) in b.outputs.iter().enumerate() {
+                for (j, inp) in b.inputs.iter().enumerate() {
+                    match &b.gains {
+                        Some(gains) => {
+                            g.add_branch(inp, out, gains[i][j].clone())?;
+                        }
+                        None => {
+                            let t = b.sys.transfer_function(i, j)?;
+                            if !t.num().is_zero() {
+                                g.add_branch(inp, out, t)?;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(g)
     }
 
     /// The interconnected model from `inputs` to `outputs`; see [`connect`].

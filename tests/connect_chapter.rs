@@ -234,6 +234,14 @@ fn dc_motor_block_diagram_gives_4_209() {
     assert_eq!(motor.n_states(), 3);
     assert!(worst_ss(&|s| m.theta_ea(s), &motor, 0, 0) < TOL);
     assert!(worst_ss(&|s| m.theta_tl(s), &motor, 0, 1) < TOL);
+    // Fig. 4-72 read as a signal-flow graph: the back-emf loop is the only loop
+    let sfg = m.block_diagram().to_signal_flow_graph().unwrap();
+    let mason = sfg.mason("ea", "theta").unwrap();
+    assert_eq!(mason.loops().len(), 1);
+    // listed from its node of smallest index, eb (created with the first summing junction)
+    assert_eq!(mason.loops()[0].nodes(), ["eb", "v", "ia", "tm", "t", "wm"]);
+    assert!(worst_tf(&|s| m.theta_ea(s), mason.gain()) < TOL);
+    assert!(worst_tf(&|s| m.theta_tl(s), &sfg.gain("tl", "theta").unwrap()) < TOL);
     // the three agree with each other as well: connect vs the state equations (4-208)
     let direct = m.state_space();
     for &w in &freqs() {
@@ -459,6 +467,18 @@ fn fin_servo_forward_path_gives_4_306() {
         let bd = connect(&f.blocks(false), &["theta_e"], &["theta_y"]).unwrap();
         assert_eq!(bd.n_states(), 3, "a third-order system");
         assert!(worst_ss(&|s| f.g(s), &bd, 0, 0) < TOL, "connect, K = {k}");
+        // the block diagram itself read as a signal-flow graph, as the chapter does
+        let from_blocks = BlockDiagram::from_blocks(f.blocks(false))
+            .to_signal_flow_graph()
+            .unwrap()
+            .mason("theta_e", "theta_y")
+            .unwrap();
+        assert_eq!(from_blocks.forward_paths().len(), 1);
+        assert_eq!(from_blocks.loops().len(), 3);
+        assert!(
+            worst_tf(&|s| f.g(s), from_blocks.gain()) < TOL,
+            "blocks as SFG, K = {k}"
+        );
         let m = f.graph(false).mason("theta_e", "theta_y").unwrap();
         // current, back-emf and tachometer loops (the last with zero gain for Kt = 0) all
         // pass through v → ia: no non-touching pairs, Δ1 = 1
@@ -475,6 +495,12 @@ fn fin_servo_unity_feedback() {
         let f = fin(k, 0.0, 0.003);
         let bd = connect(&f.blocks(true), &["theta_r"], &["theta_y"]).unwrap();
         assert!(worst_ss(&|s| f.closed(s), &bd, 0, 0) < TOL);
+        let from_blocks = BlockDiagram::from_blocks(f.blocks(true))
+            .to_signal_flow_graph()
+            .unwrap()
+            .gain("theta_r", "theta_y")
+            .unwrap();
+        assert!(worst_tf(&|s| f.closed(s), &from_blocks) < TOL);
         let m = f.graph(true).mason("theta_r", "theta_y").unwrap();
         assert_eq!(m.loops().len(), 4); // the three inner loops and the outer unity loop
         assert!(worst_tf(&|s| f.closed(s), m.gain()) < TOL);
@@ -557,21 +583,23 @@ fn active_quarter_car_gives_both_terms_of_4_329() {
         dmatrix![0.0; 0.0],
     )
     .unwrap();
-    let car_ss = connect(
-        &[
-            Block::sum(&["va", "-eb"], "v").unwrap(),
-            Block::from_tf(&(1.0 / (la * &s + ra)), "v", "ia").unwrap(),
-            Block::gain(km, "ia", "t").unwrap(),
-            Block::gain(car.m * car.r, "a", "td").unwrap(),
-            Block::sum(&["t", "-td"], "tn").unwrap(),
-            Block::new(mech, &["tn"], &["theta", "omega"]).unwrap(),
-            Block::gain(kb, "omega", "eb").unwrap(),
-            Block::gain(car.r, "theta", "z").unwrap(),
-        ],
-        &["va", "a"],
-        &["z"],
-    )
-    .unwrap();
+    let blocks = [
+        Block::sum(&["va", "-eb"], "v").unwrap(),
+        Block::from_tf(&(1.0 / (la * &s + ra)), "v", "ia").unwrap(),
+        Block::gain(km, "ia", "t").unwrap(),
+        Block::gain(car.m * car.r, "a", "td").unwrap(),
+        Block::sum(&["t", "-td"], "tn").unwrap(),
+        Block::new(mech, &["tn"], &["theta", "omega"]).unwrap(),
+        Block::gain(kb, "omega", "eb").unwrap(),
+        Block::gain(car.r, "theta", "z").unwrap(),
+    ];
+    let car_ss = connect(&blocks, &["va", "a"], &["z"]).unwrap();
+    // the MIMO mechanical block enters the graph as its two transfer functions
+    let sfg = BlockDiagram::from_blocks(blocks.to_vec())
+        .to_signal_flow_graph()
+        .unwrap();
+    assert!(worst_tf(&|s| car.z_va(s), &sfg.gain("va", "z").unwrap()) < TOL);
+    assert!(worst_tf(&|s| car.z_a(s), &sfg.gain("a", "z").unwrap()) < TOL);
     assert_eq!(car_ss.n_states(), 3);
     assert!(worst_ss(&|s| car.z_va(s), &car_ss, 0, 0) < TOL);
     assert!(worst_ss(&|s| car.z_a(s), &car_ss, 0, 1) < TOL);
@@ -680,6 +708,12 @@ fn sun_tracker_linearised_loop() {
     // second order, stable with these values
     assert_eq!(closed.n_states(), 2);
     assert!(closed.is_stable().unwrap());
+    let from_blocks = BlockDiagram::from_blocks(p.blocks(true))
+        .to_signal_flow_graph()
+        .unwrap()
+        .gain("theta_r", "theta_o")
+        .unwrap();
+    assert!(worst_tf(&|s| p.closed(s), &from_blocks) < TOL);
 
     // as a signal-flow graph
     let s = TransferFunction::s();
