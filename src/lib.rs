@@ -18,6 +18,7 @@
 //! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
 //! | signal-flow graphs, state diagrams, Mason's gain formula (Fig. 4-71, 4-10) | [`sfg`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //!
 //! ## A taste
 //! ```
@@ -38,6 +39,7 @@
 pub mod analysis;
 pub mod connect;
 pub mod error;
+pub mod linearize;
 pub mod poly;
 pub mod sfg;
 pub mod sim;
@@ -54,6 +56,10 @@ pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::connect::{Block, BlockDiagram, connect};
     pub use crate::error::Error;
+    pub use crate::linearize::{
+        Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
+        linearize_trajectory,
+    };
     pub use crate::poly::Poly;
     pub use crate::sfg::{MasonGain, SignalFlowGraph};
     pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
