@@ -17,8 +17,14 @@
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
 //! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
 //! | signal-flow graphs, state diagrams, Mason's gain formula (Fig. 4-71, 4-10) | [`sfg`] |
+//! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
+//! | example nonlinear systems (4-230), Example 4-9-3 (4-266 … 4-275) | [`models::nonlinear_examples`] |
+//! | saturation nonlinearity (4-S1 … 4-S9) | [`models::saturation`] |
+//! | pendulum, Examples 4-9-1, 4-9-2 (4-241 … 4-265) | [`models::pendulum`] |
+//! | magnetic-levitation ball, Example 4-9-4 (4-276 … 4-286) | [`models::maglev`] |
+//! | sun tracker (4-309 … 4-321) | [`models::sun_tracker`] |
 //!
 //! ## A taste
 //! ```
@@ -38,8 +44,10 @@
 
 pub mod analysis;
 pub mod connect;
+pub mod delay;
 pub mod error;
 pub mod linearize;
+pub mod models;
 pub mod poly;
 pub mod sfg;
 pub mod sim;
@@ -55,6 +63,7 @@ pub use tf::{FeedbackSign, TransferFunction};
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
     pub use crate::connect::{Block, BlockDiagram, connect};
+    pub use crate::delay::{DelayedLoop, DelayedSystem};
     pub use crate::error::Error;
     pub use crate::linearize::{
         Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
