@@ -15,6 +15,8 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
+//! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
+//! | signal-flow graphs, state diagrams, Mason's gain formula (Fig. 4-71, 4-10) | [`sfg`] |
 //! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
 //! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
@@ -48,11 +50,13 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod connect;
 pub mod delay;
 pub mod error;
 pub mod linearize;
 pub mod models;
 pub mod poly;
+pub mod sfg;
 pub mod sim;
 pub mod ss;
 pub mod tf;
@@ -66,6 +70,7 @@ pub use tf::{FeedbackSign, TransferFunction};
 /// Re-exports of everything a typical user needs.
 pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp};
+    pub use crate::connect::{Block, BlockDiagram, connect};
     pub use crate::delay::{DelayedLoop, DelayedSystem};
     pub use crate::error::Error;
     pub use crate::linearize::{
@@ -79,6 +84,7 @@ pub mod prelude {
     pub use crate::models::quarter_car::{ActiveQuarterCar, QuarterCar, QuarterCar2Dof};
     pub use crate::models::tanks::{LiquidTank, PneumaticTank};
     pub use crate::poly::Poly;
+    pub use crate::sfg::{MasonGain, SignalFlowGraph};
     pub use crate::sim::{Dynamics, Input, Response, Rk4, Scalar, Step};
     pub use crate::ss::StateSpace;
     pub use crate::tf::{FeedbackSign, TransferFunction};
