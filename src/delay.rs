@@ -32,7 +32,7 @@ use num_complex::Complex64;
 
 use crate::error::{Error, Result, check_non_negative, check_positive};
 use crate::poly::Poly;
-use crate::sim::{Input, Response, Rk4};
+use crate::sim::{Input, OnInput, Response, Rk4, Step, check_dims};
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
@@ -1068,36 +1068,12 @@ fn matvec_add(m: &[f64], c: usize, v: &[f64], out: &mut [f64]) {
     }
 }
 
-fn check_run_dims(n: usize, m: usize, input_len: usize, x0: &[f64]) -> Result<()> {
-    if input_len != m {
-        return Err(Error::DimensionMismatch {
-            what: "input signal (values per time must equal the model's inputs)".into(),
-            expected: (m, 1),
-            found: (input_len, 1),
-        });
-    }
-    if x0.len() != n {
-        return Err(Error::DimensionMismatch {
-            what: "initial state x0 (length must equal the model's states)".into(),
-            expected: (n, 1),
-            found: (x0.len(), 1),
-        });
-    }
-    crate::error::check_finite("initial state x0", x0)
-}
-
 /// Unit step on input 0 of a model with `m` inputs.
-struct UnitStepOn0(usize);
-
-impl Input for UnitStepOn0 {
-    fn n_inputs(&self) -> usize {
-        self.0
-    }
-    fn eval(&self, t: f64, u: &mut [f64]) {
-        u.fill(0.0);
-        if t >= 0.0 && !u.is_empty() {
-            u[0] = 1.0;
-        }
+fn unit_step_on_0(m: usize) -> OnInput<Step> {
+    OnInput {
+        signal: Step::unit(),
+        index: 0,
+        n: m,
     }
 }
 
@@ -1164,7 +1140,7 @@ impl Rk4 {
     ) -> Result<Response> {
         let g = &sys.model;
         let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
-        check_run_dims(n, m, input.n_inputs(), x0)?;
+        check_dims(n, m, input.n_inputs(), x0)?;
         let grid = self.grid(0.0, t_end)?;
         let ns = grid.n_steps + 1;
         let dt = grid.dt();
@@ -1291,7 +1267,7 @@ impl Rk4 {
         }
         self.simulate_delayed(
             sys,
-            &UnitStepOn0(m),
+            &unit_step_on_0(m),
             &vec![0.0; sys.model.n_states()],
             t_end,
         )
@@ -1326,7 +1302,7 @@ impl Rk4 {
     ) -> Result<Response> {
         let g = &lp.forward;
         let (n, m, p) = (g.n_states(), g.n_inputs(), g.n_outputs());
-        check_run_dims(n, m, r.n_inputs(), x0)?;
+        check_dims(n, m, r.n_inputs(), x0)?;
         let grid = self.grid(0.0, t_end)?;
         let dt = grid.dt();
         let td = lp.delay;
@@ -1411,7 +1387,7 @@ impl Rk4 {
         let m = lp.forward.n_inputs();
         self.simulate_delay_loop(
             lp,
-            &UnitStepOn0(m),
+            &unit_step_on_0(m),
             &vec![0.0; lp.forward.n_states()],
             t_end,
         )
