@@ -15,23 +15,26 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
-//! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
-//! | signal-flow graphs, state diagrams, Mason's gain formula (Fig. 4-71, 4-10) | [`sfg`] |
-//! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
-//! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
-//! | example nonlinear systems (4-230), Example 4-9-3 (4-266 … 4-275) | [`models::nonlinear_examples`] |
-//! | saturation nonlinearity (4-S1 … 4-S9) | [`models::saturation`] |
-//! | pendulum, Examples 4-9-1, 4-9-2 (4-241 … 4-265) | [`models::pendulum`] |
-//! | magnetic-levitation ball, Example 4-9-4 (4-276 … 4-286) | [`models::maglev`] |
-//! | sun tracker (4-309 … 4-321) | [`models::sun_tracker`] |
+//! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
+//! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
+//! | signal-flow graphs, state diagrams, Mason's gain formula (Fig. 4-71, 4-10) | [`sfg`] |
 //! | dc motor (4-200 … 4-217) | [`models::dc_motor`] |
 //! | fin position servo, Example 4-11-1 (4-305 … 4-S-5) | [`models::fin_servo`] |
+//! | pendulum, Examples 4-9-1, 4-9-2 (4-241 … 4-265) | [`models::pendulum`] |
+//! | saturation nonlinearity (4-S1 … 4-S9) | [`models::saturation`] |
+//! | example nonlinear systems (4-230), Example 4-9-3 (4-266 … 4-275) | [`models::nonlinear_examples`] |
+//! | magnetic-levitation ball, Example 4-9-4 (4-276 … 4-286) | [`models::maglev`] |
+//! | mechanical, fluid, thermal ↔ electrical analogies (4-287 … 4-291, Table 4-8) | [`models::analogies`] |
 //! | mass-spring-friction, Example 4-10-2 (4-292 … 4-301) | [`models::mass_spring`] |
 //! | pneumatic and liquid-level tanks, Examples 4-10-3, 4-10-4 (4-302 … 4-304) | [`models::tanks`] |
-//! | mechanical, fluid, thermal ↔ electrical analogies (4-287 … 4-291, Table 4-8) | [`models::analogies`] |
+//! | sun tracker (4-309 … 4-321) | [`models::sun_tracker`] |
 //! | quarter car, Example 4-11-3 (4-322 … 4-329) | [`models::quarter_car`] |
+//! | unit conversions: oz-in, ft-lb, hp, rpm, °R, gas constant; Kb = 1.356 Ki (4-217) | [`units`] |
+//!
+//! Runnable tours of each topic are in `examples/` (`cargo run --release --example textbook`
+//! prints every number of the chapter next to the computed one).
 //!
 //! ## A taste
 //! ```
@@ -91,3 +94,8 @@ pub mod prelude {
     pub use nalgebra::{DMatrix, DVector};
     pub use num_complex::Complex64;
 }
+
+/// The README's code blocks, compiled and run as doc tests so they cannot rot.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
