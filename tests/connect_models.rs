@@ -594,6 +594,14 @@ fn active_quarter_car_diagram_is_the_models_4_329() {
         worst(&|s| bd.eval(s)[(0, 1)], &|s| z_a.eval(s)),
         TOL,
     );
+    // All four entries of the model's voltage-driven state equations. The worst of the whole
+    // file is here, ia/A: 3.6e-11 at 1e4 rad/s (the others ≤ 1.1e-12), still inside 1e-10. It
+    // is `StateSpace::eval`'s partial-pivot LU solve on connect's realisation, not connect:
+    // the armature block 1/(La s + Ra) is realised with state La·ia (C entry 1/La = 1000),
+    // so sI − A has entries from 0.05 to 1.2e4, and the pivot row changes at |s + 2000| =
+    // 12438 (the error drops to 1e-16 above 1.26e4 rad/s). Rescaling that state to ia brings
+    // eval to 5e-16, and connect's own transfer function matches Mason to 2e-15 (below).
+    // The model's realisation (entry −Kb/(La r) = −2500) loses 1.1e-12 in Z/Va the same way.
     for (i, ib) in [(0, Z), (1, CURRENT)] {
         for j in [DRIVE, BASE_ACCELERATION] {
             check(
@@ -605,6 +613,12 @@ fn active_quarter_car_diagram_is_the_models_4_329() {
     }
 
     let g = car_graph(&car);
+    let ia_a = g.gain("a", "ia").unwrap();
+    check(
+        "car: connect's transfer function ia/A vs Mason",
+        worst_tf(&bd.transfer_function(1, BASE_ACCELERATION).unwrap(), &ia_a),
+        TOL,
+    );
     let m_va = g.mason("va", "z").unwrap();
     assert_eq!(m_va.loops().len(), 1); // the back-emf loop
     check(
@@ -619,7 +633,7 @@ fn active_quarter_car_diagram_is_the_models_4_329() {
     );
     check(
         "car: Mason ia/A vs voltage_state_space",
-        worst(&|s| g.gain("a", "ia").unwrap().eval(s), &|s| {
+        worst(&|s| ia_a.eval(s), &|s| {
             ss.eval(s)[(CURRENT, BASE_ACCELERATION)]
         }),
         TOL,
