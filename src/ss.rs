@@ -198,32 +198,44 @@ impl StateSpace {
     }
 
     /// `G(s) = C (sI − A)⁻¹ B + D` at a complex `s` (p×m). At a pole the entries are infinite.
+    ///
+    /// Evaluated on a diagonally balanced realisation (the same transfer function), so a badly
+    /// scaled A — entries from 1e-2 to 1e5, as physical units give — does not cost digits in
+    /// the LU solve of `(sI − A) X = B`.
     pub fn eval(&self, s: Complex64) -> DMatrix<Complex64> {
-        let n = self.n_states();
-        let dc = self.d.map(|v| Complex64::new(v, 0.0));
-        if n == 0 {
-            return dc;
-        }
-        let mut m = self.a.map(|v| Complex64::new(-v, 0.0));
-        for i in 0..n {
-            m[(i, i)] += s;
-        }
-        let bc = self.b.map(|v| Complex64::new(v, 0.0));
-        match m.lu().solve(&bc) {
-            Some(x) => self.c.map(|v| Complex64::new(v, 0.0)) * x + dc,
-            None => DMatrix::from_element(
-                self.n_outputs(),
-                self.n_inputs(),
-                Complex64::new(f64::INFINITY, f64::INFINITY),
-            ),
-        }
+        self.balanced_for_eval().eval(s, &self.d)
     }
 
-    /// `G(jω)` for every ω (rad/s).
+    /// `G(jω)` for every ω (rad/s); the realisation is balanced once for all frequencies (see
+    /// [`eval`](Self::eval)).
     pub fn freq_response(&self, w: &[f64]) -> Vec<DMatrix<Complex64>> {
+        let bal = self.balanced_for_eval();
         w.iter()
-            .map(|&w| self.eval(Complex64::new(0.0, w)))
+            .map(|&w| bal.eval(Complex64::new(0.0, w), &self.d))
             .collect()
+    }
+
+    /// The similar realisation `(T⁻¹ A T, T⁻¹ B, C T)` with `T` the diagonal power-of-two
+    /// balancing of A (Parlett–Reinsch, after an exact power-of-two prescaling that keeps the
+    /// balancing's norms finite).
+    fn balanced_for_eval(&self) -> BalancedRealisation {
+        let n = self.n_states();
+        let mut a = self.a.clone();
+        let mut t = DVector::from_element(n, 1.0);
+        let amax = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if n > 0 && amax > 0.0 {
+            let sigma = 2f64.powi((amax.log2().floor() as i32).clamp(-1022, 1023));
+            a /= sigma;
+            t = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a);
+            a *= sigma;
+        }
+        let mut b = self.b.clone();
+        let mut c = self.c.clone();
+        for i in 0..n {
+            b.row_mut(i).unscale_mut(t[i]);
+            c.column_mut(i).scale_mut(t[i]);
+        }
+        BalancedRealisation { a, b, c }
     }
 
     /// The transfer function from input `input` to output `output`.
@@ -463,6 +475,37 @@ impl TryFrom<&TransferFunction> for StateSpace {
     type Error = Error;
     fn try_from(g: &TransferFunction) -> Result<StateSpace> {
         g.to_state_space()
+    }
+}
+
+/// A balanced realisation used for evaluating `C (sI − A)⁻¹ B + D` (see
+/// [`StateSpace::eval`]).
+struct BalancedRealisation {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+}
+
+impl BalancedRealisation {
+    fn eval(&self, s: Complex64, d: &DMatrix<f64>) -> DMatrix<Complex64> {
+        let n = self.a.nrows();
+        let dc = d.map(|v| Complex64::new(v, 0.0));
+        if n == 0 {
+            return dc;
+        }
+        let mut m = self.a.map(|v| Complex64::new(-v, 0.0));
+        for i in 0..n {
+            m[(i, i)] += s;
+        }
+        let bc = self.b.map(|v| Complex64::new(v, 0.0));
+        match m.lu().solve(&bc) {
+            Some(x) => self.c.map(|v| Complex64::new(v, 0.0)) * x + dc,
+            None => DMatrix::from_element(
+                d.nrows(),
+                d.ncols(),
+                Complex64::new(f64::INFINITY, f64::INFINITY),
+            ),
+        }
     }
 }
 
@@ -724,6 +767,35 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(e, Error::NonFinite { index: 1, .. }), "{e}");
+    }
+
+    #[test]
+    fn eval_is_accurate_on_badly_scaled_realisations() {
+        // G(s) = (s + 3) / ((s + 1)(s + 2000)) in controllable form, then a diagonal
+        // similarity T = diag(1, 1e7) of the states: the same G, entries from 1e-7 to 1e10
+        let g = TransferFunction::new(&[1.0, 3.0], &[1.0, 2001.0, 2000.0]).unwrap();
+        let ss = g.to_state_space().unwrap();
+        let t = [1.0, 1e7];
+        let mut a = ss.a().clone();
+        let mut b = ss.b().clone();
+        let mut c = ss.c().clone();
+        for i in 0..2 {
+            for j in 0..2 {
+                a[(i, j)] *= t[j] / t[i];
+            }
+            b[(i, 0)] /= t[i];
+            c[(0, i)] *= t[i];
+        }
+        let scaled = StateSpace::new(a, b, c, ss.d().clone()).unwrap();
+        for w in [1e-2, 1.0, 1e2, 1e3, 2e3, 1e4, 1e6] {
+            let s = Complex64::new(0.0, w);
+            let want = (s + 3.0) / ((s + 1.0) * (s + 2000.0));
+            let got = scaled.eval(s)[(0, 0)];
+            assert!(
+                (got - want).norm() <= 1e-14 * want.norm(),
+                "w = {w}: {got} vs {want}"
+            );
+        }
     }
 
     #[test]

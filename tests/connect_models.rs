@@ -63,13 +63,12 @@ fn sun_tracker_block_diagram_is_the_models_linearisation() {
     let t = |s: Complex64| g.eval(s) / (1.0 + g.eval(s));
     assert!(worst(&|s| cl.eval(s)[(0, 0)], &t) < TOL);
     assert!(worst(&|s| cl.eval(s)[(1, 0)], &|s| 1.0 / (1.0 + g.eval(s))) < TOL);
-    // the model's state-space linearisation: same poles, same responses; compared to 1e-8
-    // because its realisation (states θo, ωm with entries 1/n = 0.01 and g = 4e5) is badly
-    // scaled and `StateSpace::eval`'s LU solve loses about 1e-9 there (measured 7e-10
-    // against its own forward path, while the connect result matches it to 4e-16)
+    // the model's state-space linearisation: same poles, same responses. Its realisation
+    // (states θo, ωm with entries 1/n = 0.01 and 4e5) is badly scaled; before
+    // `StateSpace::eval` balanced the realisation its plain LU solve lost 7e-10 here.
     for out in 0..2 {
         let e = worst(&|s| cl.eval(s)[(out, 0)], &|s| lin.eval(s)[(out, 0)]);
-        assert!(e < 1e-8, "output {out}: {e}");
+        assert!(e < TOL, "output {out}: {e}");
     }
     let open = connect(&blocks(&model, false), &["alpha"], &["theta_o"]).unwrap();
     assert!(worst(&|s| open.eval(s)[(0, 0)], &|s| g.eval(s)) < TOL);
@@ -594,14 +593,11 @@ fn active_quarter_car_diagram_is_the_models_4_329() {
         worst(&|s| bd.eval(s)[(0, 1)], &|s| z_a.eval(s)),
         TOL,
     );
-    // All four entries of the model's voltage-driven state equations. The worst of the whole
-    // file is here, ia/A: 3.6e-11 at 1e4 rad/s (the others ≤ 1.1e-12), still inside 1e-10. It
-    // is `StateSpace::eval`'s partial-pivot LU solve on connect's realisation, not connect:
-    // the armature block 1/(La s + Ra) is realised with state La·ia (C entry 1/La = 1000),
-    // so sI − A has entries from 0.05 to 1.2e4, and the pivot row changes at |s + 2000| =
-    // 12438 (the error drops to 1e-16 above 1.26e4 rad/s). Rescaling that state to ia brings
-    // eval to 5e-16, and connect's own transfer function matches Mason to 2e-15 (below).
-    // The model's realisation (entry −Kb/(La r) = −2500) loses 1.1e-12 in Z/Va the same way.
+    // All four entries of the model's voltage-driven state equations. connect realises the
+    // armature block 1/(La s + Ra) with state La·ia (C entry 1/La = 1000), so sI − A has
+    // entries from 0.05 to 1.2e4; before `StateSpace::eval` balanced the realisation, its
+    // partial-pivot LU lost 3.6e-11 on ia/A at 1e4 rad/s (now ~5e-15). connect's own
+    // transfer function matches Mason to 2e-15 (below).
     for (i, ib) in [(0, Z), (1, CURRENT)] {
         for j in [DRIVE, BASE_ACCELERATION] {
             check(
