@@ -77,7 +77,7 @@ impl Block {
     /// output `i`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if the number of names differs from the model's number of
+    /// [`Error::LengthMismatch`] if the number of names differs from the model's number of
     /// inputs or outputs; [`Error::Invalid`] for an empty name.
     ///
     /// ```
@@ -98,17 +98,17 @@ impl Block {
     /// ```
     pub fn new(sys: StateSpace, inputs: &[&str], outputs: &[&str]) -> Result<Block> {
         if inputs.len() != sys.n_inputs() {
-            return Err(Error::DimensionMismatch {
+            return Err(Error::LengthMismatch {
                 what: "block input names (one per input of the model)".into(),
-                expected: (sys.n_inputs(), 1),
-                found: (inputs.len(), 1),
+                expected: sys.n_inputs(),
+                found: inputs.len(),
             });
         }
         if outputs.len() != sys.n_outputs() {
-            return Err(Error::DimensionMismatch {
+            return Err(Error::LengthMismatch {
                 what: "block output names (one per output of the model)".into(),
-                expected: (sys.n_outputs(), 1),
-                found: (outputs.len(), 1),
+                expected: sys.n_outputs(),
+                found: outputs.len(),
             });
         }
         let inputs = inputs
@@ -158,10 +158,10 @@ impl Block {
         let (m, p) = (sys.n_inputs(), sys.n_outputs());
         let names = |what: &str, given: usize, want: usize| -> Result<()> {
             if given != want {
-                return Err(Error::DimensionMismatch {
+                return Err(Error::LengthMismatch {
                     what: format!("delayed block {what} names (one per {what} of the model)"),
-                    expected: (want, 1),
-                    found: (given, 1),
+                    expected: want,
+                    found: given,
                 });
             }
             Ok(())
@@ -413,7 +413,8 @@ enum Driver {
 ///
 /// # Errors
 /// * [`Error::DuplicateSignal`] if a signal is driven twice (two block outputs of that name,
-///   a block output that is also listed as an external input, or an input listed twice);
+///   or a block output that is also listed as an external input);
+/// * [`Error::DuplicateInput`] if an external input is listed twice;
 /// * [`Error::UnknownSignal`] if a block input or a requested output names a signal nobody
 ///   drives, or an external input is read by no block and is no requested output (a typo);
 /// * [`Error::AlgebraicLoop`] if `I − D_d M` is singular: a loop of direct feedthroughs
@@ -421,7 +422,7 @@ enum Driver {
 /// * [`Error::Invalid`] for an empty name.
 ///
 /// Size mismatches between a block's model and its names are caught by [`Block::new`]
-/// ([`Error::DimensionMismatch`]).
+/// ([`Error::LengthMismatch`]).
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -480,7 +481,7 @@ fn connect_core(blocks: &[Block], inputs: &[&str], outputs: &[&str]) -> Result<S
     for (j, name) in inputs.iter().enumerate() {
         let name = check_name("external input", name)?;
         if driver.insert(name.clone(), Driver::External(j)).is_some() {
-            return Err(Error::DuplicateSignal { name });
+            return Err(Error::DuplicateInput { name });
         }
     }
     // stacked outputs: each block's named outputs, then its delay channels

@@ -26,6 +26,17 @@ pub enum Error {
         /// The value itself.
         value: f64,
     },
+    /// An entry of a matrix that must be finite is NaN or infinite.
+    NonFiniteEntry {
+        /// The matrix, e.g. `"matrix A"`.
+        what: String,
+        /// Row of the entry (from 0).
+        row: usize,
+        /// Column of the entry (from 0).
+        column: usize,
+        /// The value itself.
+        value: f64,
+    },
     /// A list of coefficients or samples is empty where at least one value is needed.
     Empty {
         /// What was empty.
@@ -50,6 +61,17 @@ pub enum Error {
         expected: (usize, usize),
         /// The size it has.
         found: (usize, usize),
+    },
+    /// A vector or slice has the wrong length, or a count (of inputs, outputs, states) does not
+    /// fit.
+    LengthMismatch {
+        /// Which value has the wrong length, and what it must fit, e.g.
+        /// `"initial state x0 (one value per state)"`.
+        what: String,
+        /// The length it must have.
+        expected: usize,
+        /// The length it has.
+        found: usize,
     },
     /// An index (output, input, state, node, …) is out of range.
     IndexOutOfRange {
@@ -102,10 +124,39 @@ pub enum Error {
         /// The name.
         name: String,
     },
-    /// A signal is driven by more than one block output.
+    /// A signal is driven more than once: by two block outputs, or by a block output and as an
+    /// external input.
     DuplicateSignal {
         /// The name.
         name: String,
+    },
+    /// The same name is listed twice among the external inputs of an interconnection.
+    DuplicateInput {
+        /// The name.
+        name: String,
+    },
+    /// A fixed RK4 step that makes a stable or marginally stable mode of the model unstable:
+    /// `|R(h λ)| > 1` for the RK4 stability polynomial `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
+    UnstableStep {
+        /// The step of the run (s).
+        step: f64,
+        /// The mode λ (an eigenvalue of A, or of the Jacobian at the start of a nonlinear run)
+        /// with `Re λ ≤ 0` that the step turns unstable.
+        mode: num_complex::Complex64,
+        /// The growth `|R(h λ)|` of that mode per step (above 1).
+        growth: f64,
+        /// The largest step at which every stable and marginal mode stays stable (s).
+        largest_stable_step: f64,
+    },
+    /// A size a caller asked for (steps of a run, samples to store, points, an order) is beyond
+    /// its documented limit; refused before any work starts.
+    TooLarge {
+        /// What was asked for, e.g. `"steps of the run"`.
+        what: String,
+        /// The size asked for (a count; a float because it may exceed `usize`).
+        requested: f64,
+        /// The documented limit.
+        limit: f64,
     },
     /// Anything else that is invalid, with an explanation.
     Invalid {
@@ -122,12 +173,58 @@ pub enum Error {
     },
 }
 
+/// A number as a person reads it in a message: Rust's shortest round-trip form between `1e-4`
+/// and `1e7` (and for 0), scientific notation outside (`1e-300`, not 300 digits; `1.8e19`, not
+/// `18446744073709552000`); `NaN`, `inf`, `-inf` as such.
+pub(crate) fn num(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A count (steps, samples, an order) given as a float: the integer when it is one and below
+/// `2^53` (exact), scientific notation otherwise.
+pub(crate) fn count(x: f64) -> String {
+    if x.is_finite() && x.fract() == 0.0 && x.abs() < 9_007_199_254_740_992.0 {
+        format!("{}", x as i64)
+    } else {
+        num(x)
+    }
+}
+
+/// A complex number `a + bj` in the form of [`num`] (just `a` when it is real).
+pub(crate) fn complex(z: num_complex::Complex64) -> String {
+    if z.im == 0.0 {
+        num(z.re)
+    } else {
+        let sign = if z.im < 0.0 { '-' } else { '+' };
+        format!("{} {sign} {}j", num(z.re), num(z.im.abs()))
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::NonFinite { what, index, value } => {
-                write!(f, "{what}: value {value} at index {index} is not finite")
+                write!(
+                    f,
+                    "{what}: value {} at index {index} is not finite",
+                    num(*value)
+                )
             }
+            Error::NonFiniteEntry {
+                what,
+                row,
+                column,
+                value,
+            } => write!(
+                f,
+                "{what}: entry ({row}, {column}) = {} is not finite",
+                num(*value)
+            ),
             Error::Empty { what } => write!(f, "{what} is empty"),
             Error::ZeroDenominator => write!(f, "the denominator is the zero polynomial"),
             Error::Improper {
@@ -147,6 +244,11 @@ impl fmt::Display for Error {
                 "{what}: expected {}x{}, found {}x{}",
                 expected.0, expected.1, found.0, found.1
             ),
+            Error::LengthMismatch {
+                what,
+                expected,
+                found,
+            } => write!(f, "{what}: expected length {expected}, found {found}"),
             Error::IndexOutOfRange { what, index, len } => {
                 write!(f, "{what} index {index} out of range (there are {len})")
             }
@@ -154,7 +256,7 @@ impl fmt::Display for Error {
                 name,
                 value,
                 reason,
-            } => write!(f, "parameter {name} = {value}: {reason}"),
+            } => write!(f, "parameter {name} = {}: {reason}", num(*value)),
             Error::Singular { what } => write!(f, "singular matrix: {what}"),
             Error::AlgebraicLoop { what } => {
                 write!(f, "algebraic loop without a unique solution: {what}")
@@ -169,12 +271,46 @@ impl fmt::Display for Error {
             ),
             Error::Diverged { time, step, state } => write!(
                 f,
-                "simulation diverged: state {state} is not finite at t = {time} (step {step})"
+                "simulation diverged: state {state} is not finite at t = {} (step {step})",
+                num(*time)
             ),
             Error::UnknownSignal { name } => write!(f, "unknown signal or node `{name}`"),
-            Error::DuplicateSignal { name } => {
-                write!(f, "signal `{name}` is driven by more than one output")
-            }
+            Error::DuplicateSignal { name } => write!(
+                f,
+                "signal `{name}` is driven more than once (by two block outputs, or by a block \
+                 output and as an external input)"
+            ),
+            Error::DuplicateInput { name } => write!(
+                f,
+                "external input `{name}` is listed more than once (each external input is \
+                 named once; several blocks may read it)"
+            ),
+            Error::UnstableStep {
+                step,
+                mode,
+                growth,
+                largest_stable_step,
+            } => write!(
+                f,
+                "RK4 step h = {} s is unstable for the mode {} of the model (stable or \
+                 marginal in the model, but growing by {} per step); the largest stable step \
+                 is {} s: take a smaller step, or the exact zero-order-hold stepper `Zoh` \
+                 (exact for LTI models at any step)",
+                num(*step),
+                complex(*mode),
+                num(*growth),
+                num(*largest_stable_step)
+            ),
+            Error::TooLarge {
+                what,
+                requested,
+                limit,
+            } => write!(
+                f,
+                "{what}: {} is beyond the documented limit of {}",
+                count(*requested),
+                count(*limit)
+            ),
             Error::Invalid { what } => write!(f, "{what}"),
             Error::TooComplex { what, limit } => {
                 write!(f, "too complex: more {what} than the limit of {limit}")
@@ -197,6 +333,60 @@ pub fn check_finite(what: &str, values: &[f64]) -> Result<()> {
             value: values[index],
         }),
         None => Ok(()),
+    }
+}
+
+/// Checks that every entry of a matrix is finite; names the first culprit (in row-major
+/// order) by its row and column otherwise.
+///
+/// # Errors
+/// [`Error::NonFiniteEntry`] with `what`, the row, the column and the value.
+pub(crate) fn check_finite_matrix(what: &str, m: &nalgebra::DMatrix<f64>) -> Result<()> {
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            let value = m[(i, j)];
+            if !value.is_finite() {
+                return Err(Error::NonFiniteEntry {
+                    what: what.to_string(),
+                    row: i,
+                    column: j,
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks that a length (or count) is the expected one.
+///
+/// # Errors
+/// [`Error::LengthMismatch`] naming `what`.
+pub(crate) fn check_length(what: &str, found: usize, expected: usize) -> Result<()> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(Error::LengthMismatch {
+            what: what.to_string(),
+            expected,
+            found,
+        })
+    }
+}
+
+/// Checks that a size a caller asked for is within its documented limit.
+///
+/// # Errors
+/// [`Error::TooLarge`] naming `what`, the size and the limit.
+pub(crate) fn check_limit(what: &str, requested: f64, limit: f64) -> Result<()> {
+    if requested <= limit {
+        Ok(())
+    } else {
+        Err(Error::TooLarge {
+            what: what.to_string(),
+            requested,
+            limit,
+        })
     }
 }
 
@@ -266,6 +456,14 @@ mod tests {
             found: (2, 1),
         };
         assert_eq!(e.to_string(), "matrix B: expected 3x1, found 2x1");
+        let e = check_length("initial state x0", 2, 3).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "initial state x0: expected length 3, found 2"
+        );
+        let m = nalgebra::dmatrix![1.0, 2.0; f64::NAN, 4.0];
+        let e = check_finite_matrix("matrix A", &m).unwrap_err();
+        assert_eq!(e.to_string(), "matrix A: entry (1, 0) = NaN is not finite");
         let e = check_finite("denominator", &[1.0, f64::NAN]).unwrap_err();
         assert!(e.to_string().contains("denominator"));
         assert!(e.to_string().contains("index 1"));
@@ -276,5 +474,31 @@ mod tests {
                 .contains("La = -1")
         );
         assert!(check_non_negative("Kt", 0.0).is_ok());
+    }
+
+    #[test]
+    fn numbers_read_in_scientific_notation_when_large_or_small() {
+        assert_eq!(num(1e-300), "1e-300");
+        assert_eq!(num(-2.5e-7), "-2.5e-7");
+        assert_eq!(num(0.001), "0.001");
+        assert_eq!(num(4500.0), "4500");
+        assert_eq!(num(1e7), "1e7");
+        assert_eq!(num(usize::MAX as f64), "1.8446744073709552e19");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(f64::NAN), "NaN");
+        assert_eq!(count(1e9), "1000000000");
+        assert_eq!(count(1e20), "1e20");
+        let e = check_positive("step size h", -1e-300).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "parameter step size h = -1e-300: must be finite and positive"
+        );
+        let e = check_limit("steps of the run", 1e15, 1e9).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "steps of the run: 1000000000000000 is beyond the documented limit of 1000000000"
+        );
+        let z = num_complex::Complex64::new(-500.0, -22.0);
+        assert_eq!(complex(z), "-500 - 22j");
     }
 }

@@ -7,7 +7,7 @@ use approx::{AbsDiffEq, RelativeEq};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use crate::error::{Error, Result, check_finite, check_index};
+use crate::error::{Error, Result, check_finite_matrix, check_index};
 use crate::linalg::balance::balanced_similarity;
 use crate::linalg::condition::invert_checked;
 use crate::linalg::eigen::eigenvalues;
@@ -62,7 +62,7 @@ impl StateSpace {
     /// # Errors
     /// [`Error::DimensionMismatch`] naming the matrix whose size does not fit (A must be square,
     /// B must have A's rows, C A's columns, D C's rows and B's columns);
-    /// [`Error::NonFinite`] naming the matrix and the (row-major) index of a NaN or infinite
+    /// [`Error::NonFiniteEntry`] naming the matrix and the (row, column) of a NaN or infinite
     /// entry.
     pub fn new(
         a: DMatrix<f64>,
@@ -96,10 +96,7 @@ impl StateSpace {
             ));
         }
         for (name, m) in [("A", &a), ("B", &b), ("C", &c), ("D", &d)] {
-            check_finite(
-                &format!("matrix {name} (row-major)"),
-                m.transpose().as_slice(),
-            )?;
+            check_finite_matrix(&format!("matrix {name}"), m)?;
         }
         Ok(StateSpace { a, b, c, d })
     }
@@ -107,7 +104,7 @@ impl StateSpace {
     /// A static gain `y = D u` (no states).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite entry.
+    /// [`Error::NonFiniteEntry`] for a non-finite entry.
     pub fn from_gain(d: DMatrix<f64>) -> Result<StateSpace> {
         let (p, m) = shape(&d);
         StateSpace::new(
@@ -210,14 +207,15 @@ impl StateSpace {
     /// `A = [[A1, 0], [B2 C1, A2]]`, `B = [[B1], [B2 D1]]`, `C = [D2 C1, C2]`, `D = D2 D1`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if `other` has not as many inputs as `self` has outputs.
+    /// [`Error::LengthMismatch`] if `other` has not as many inputs as `self` has outputs.
     pub fn series(&self, other: &StateSpace) -> Result<StateSpace> {
         if other.n_inputs() != self.n_outputs() {
-            return Err(mismatch(
-                "series: inputs of the second system (must equal outputs of the first)",
-                (self.n_outputs(), 1),
-                (other.n_inputs(), 1),
-            ));
+            return Err(Error::LengthMismatch {
+                what: "series: inputs of the second system (must equal outputs of the first)"
+                    .into(),
+                expected: self.n_outputs(),
+                found: other.n_inputs(),
+            });
         }
         let (n1, n2) = (self.n_states(), other.n_states());
         let m = self.n_inputs();
@@ -474,7 +472,17 @@ mod tests {
         let e = fail(DMatrix::zeros(2, 2), DMatrix::zeros(3, 1));
         assert!(e.to_string().contains("matrix B"), "{e}");
         let e = fail(dmatrix![0.0, f64::NAN; 0.0, 0.0], DMatrix::zeros(2, 1));
-        assert!(matches!(e, Error::NonFinite { index: 1, .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                Error::NonFiniteEntry {
+                    row: 0,
+                    column: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
     }
 
     #[test]

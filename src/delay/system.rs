@@ -439,14 +439,14 @@ impl DelayedSystem {
     /// `other`'s.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if `other` has not as many inputs as `self` has outputs.
+    /// [`Error::LengthMismatch`] if `other` has not as many inputs as `self` has outputs.
     pub fn series(&self, other: &DelayedSystem) -> Result<DelayedSystem> {
         if other.n_inputs != self.n_outputs {
-            return Err(Error::DimensionMismatch {
+            return Err(Error::LengthMismatch {
                 what: "series: inputs of the second system (must equal outputs of the first)"
                     .into(),
-                expected: (self.n_outputs, 1),
-                found: (other.n_inputs, 1),
+                expected: self.n_outputs,
+                found: other.n_inputs,
             });
         }
         let ext: Vec<_> = (0..self.n_inputs).map(|j| (j, 0, j, 1.0)).collect();

@@ -86,7 +86,7 @@ pub struct Equilibrium {
 /// ```
 ///
 /// # Errors
-/// [`Error::DimensionMismatch`] for wrong guess lengths or a number of unknowns other than the
+/// [`Error::LengthMismatch`] for wrong guess lengths or a number of unknowns other than the
 /// number of states; [`Error::IndexOutOfRange`] / [`Error::Invalid`] for a bad or repeated
 /// unknown; [`Error::NonFinite`] for a non-finite guess or `f`;
 /// [`Error::Singular`] when the Jacobian with respect to the unknowns is (numerically)
@@ -143,10 +143,10 @@ pub fn equilibrium_with<D: Dynamics + ?Sized>(
     }
     let (n, m) = (model.n_states(), model.n_inputs());
     if unknowns.len() != n {
-        return Err(Error::DimensionMismatch {
+        return Err(Error::LengthMismatch {
             what: "unknowns of the equilibrium search (one per state equation f_i = 0)".into(),
-            expected: (n, 1),
-            found: (unknowns.len(), 1),
+            expected: n,
+            found: unknowns.len(),
         });
     }
     for (k, uk) in unknowns.iter().enumerate() {

@@ -150,7 +150,7 @@ impl Linearization {
     /// `f(x0, u0) + A* (x − x0) + B* (u − u0)` (4-232).
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] for wrong lengths of `x` or `u`.
+    /// [`Error::LengthMismatch`] for wrong lengths of `x` or `u`.
     pub fn predict_derivative(&self, x: &[f64], u: &[f64]) -> Result<Vec<f64>> {
         check_len("state x", x.len(), self.x0.len())?;
         check_len("input u", u.len(), self.u0.len())?;
@@ -199,10 +199,10 @@ impl Linearization {
 /// ```
 ///
 /// # Errors
-/// [`Error::DimensionMismatch`] if `x0` or `u0` does not have the model's length;
+/// [`Error::LengthMismatch`] if `x0` or `u0` does not have the model's length;
 /// [`Error::NonFinite`] for a non-finite `x0`/`u0`, a non-finite `f(x0, u0)` or `g(x0, u0)`
-/// (e.g. `1/x` at `x = 0`), or a non-finite Jacobian entry (e.g. `sqrt(x²)` at `x = 0`) —
-/// the message names the matrix, row and column.
+/// (e.g. `1/x` at `x = 0`); [`Error::NonFiniteEntry`] for a non-finite Jacobian entry (e.g.
+/// `sqrt(x²)` at `x = 0`), naming the matrix, row and column.
 pub fn linearize<D: Dynamics + ?Sized>(model: &D, x0: &[f64], u0: &[f64]) -> Result<Linearization> {
     linearize_at(model, 0.0, x0, u0)
 }
@@ -240,14 +240,11 @@ pub(crate) struct Jacobians {
 }
 
 pub(crate) fn check_len(what: &str, found: usize, expected: usize) -> Result<()> {
-    if found != expected {
-        return Err(Error::DimensionMismatch {
-            what: format!("{what} (length must equal the model's)"),
-            expected: (expected, 1),
-            found: (found, 1),
-        });
-    }
-    Ok(())
+    crate::error::check_length(
+        &format!("{what} (length must equal the model's)"),
+        found,
+        expected,
+    )
 }
 
 /// Checks lengths and finiteness of an operating point.
@@ -266,19 +263,7 @@ pub(crate) fn check_point<D: Dynamics + ?Sized>(
 
 /// Errors on the first non-finite entry of a matrix, naming matrix, row and column.
 pub(crate) fn check_matrix(name: &str, m: &DMatrix<f64>) -> Result<()> {
-    for i in 0..m.nrows() {
-        for j in 0..m.ncols() {
-            let v = m[(i, j)];
-            if !v.is_finite() {
-                return Err(Error::NonFinite {
-                    what: format!("{name}, entry (row {i}, column {j}), row-major index"),
-                    index: i * m.ncols() + j,
-                    value: v,
-                });
-            }
-        }
-    }
-    Ok(())
+    crate::error::check_finite_matrix(name, m)
 }
 
 /// Exact Jacobians by forward-mode AD, one direction at a time.

@@ -99,8 +99,9 @@ where
 /// ```
 ///
 /// # Errors
-/// [`Error::NonFinite`](crate::Error::NonFinite) for a non-finite `x0`/`u0`, a non-finite value of `f` at or next to
-/// the point, or a non-finite difference quotient (naming the matrix, row and column).
+/// [`Error::NonFinite`](crate::Error::NonFinite) for a non-finite `x0`/`u0` or a non-finite
+/// value of `f` at or next to the point; [`Error::NonFiniteEntry`](crate::Error::NonFiniteEntry)
+/// for a non-finite difference quotient (naming the matrix, row and column).
 pub fn linearize_numeric<F>(f: F, x0: &[f64], u0: &[f64]) -> Result<Linearization>
 where
     F: Fn(&[f64], &[f64], &mut [f64]),

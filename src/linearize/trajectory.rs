@@ -46,9 +46,10 @@ impl Ltv {
     /// ```
     ///
     /// # Errors
-    /// [`Error::Empty`] without samples; [`Error::DimensionMismatch`] if the numbers of
-    /// samples differ or a matrix does not fit the first sample's sizes;
-    /// [`Error::NonFinite`] for a non-finite time or entry; [`Error::Invalid`] for times that
+    /// [`Error::Empty`] without samples; [`Error::LengthMismatch`] if the numbers of
+    /// samples differ, [`Error::DimensionMismatch`] if a matrix does not fit the first
+    /// sample's sizes; [`Error::NonFinite`] for a non-finite time, [`Error::NonFiniteEntry`]
+    /// for a non-finite entry; [`Error::Invalid`] for times that
     /// do not increase strictly.
     pub fn new(
         times: Vec<f64>,
@@ -76,10 +77,10 @@ impl Ltv {
         let ns = times.len();
         for (name, v) in [("A", &a), ("B", &b), ("C", &c), ("D", &d)] {
             if v.len() != ns {
-                return Err(Error::DimensionMismatch {
+                return Err(Error::LengthMismatch {
                     what: format!("samples of {name}(t) (one per sample time)"),
-                    expected: (ns, 1),
-                    found: (v.len(), 1),
+                    expected: ns,
+                    found: v.len(),
                 });
             }
         }
@@ -335,8 +336,19 @@ impl TrajectoryLinearization {
 fn at_sample(e: Error, k: usize, t: f64) -> Error {
     match e {
         Error::NonFinite { what, index, value } => Error::NonFinite {
-            what: format!("{what} at grid sample {k} (t = {t})"),
+            what: format!("{what} at grid sample {k} (t = {})", crate::error::num(t)),
             index,
+            value,
+        },
+        Error::NonFiniteEntry {
+            what,
+            row,
+            column,
+            value,
+        } => Error::NonFiniteEntry {
+            what: format!("{what} at grid sample {k} (t = {})", crate::error::num(t)),
+            row,
+            column,
             value,
         },
         other => other,
@@ -374,8 +386,9 @@ fn at_sample(e: Error, k: usize, t: f64) -> Error {
 /// ```
 ///
 /// # Errors
-/// As [`Rk4::run`] for the nominal run; [`Error::NonFinite`] for a
-/// non-finite nominal input or Jacobian entry (naming the entry and the grid sample).
+/// As [`Rk4::run`] for the nominal run; [`Error::NonFinite`] for a non-finite nominal input,
+/// [`Error::NonFiniteEntry`] for a non-finite Jacobian entry (naming the matrix, its row and
+/// column, and the grid sample).
 pub fn linearize_trajectory<D: Dynamics + ?Sized, I: Input + ?Sized>(
     model: &D,
     sim: &Rk4,

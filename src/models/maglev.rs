@@ -160,15 +160,15 @@ impl Maglev {
     /// `A* = [[0, 1, 0], [x3^2/(M x1^2), 0, -2 x3/(M x1)], [0, 0, -R/L]]`, `B* = [[0],[0],[1/L]]`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) unless `x` has 3 entries;
+    /// [`Error::LengthMismatch`](crate::Error::LengthMismatch) unless `x` has 3 entries;
     /// [`Error::NonFinite`](crate::Error::NonFinite) for a non-finite entry;
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) unless `x1 > 0`.
     pub fn jacobians_at(&self, x: &[f64]) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
         if x.len() != 3 {
-            return Err(crate::Error::DimensionMismatch {
+            return Err(crate::Error::LengthMismatch {
                 what: "maglev state x".to_string(),
-                expected: (3, 1),
-                found: (x.len(), 1),
+                expected: 3,
+                found: x.len(),
             });
         }
         check_finite("maglev state x", x)?;

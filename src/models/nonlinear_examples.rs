@@ -46,7 +46,7 @@ impl QuadraticSystem {
     /// `A* = [[1, 2 x02], [1, 0]]`, `B* = [[0], [1]]`, `C = I`, `D = 0`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] unless `x0` has 2 entries; [`Error::NonFinite`] for a
+    /// [`Error::LengthMismatch`] unless `x0` has 2 entries; [`Error::NonFinite`] for a
     /// non-finite entry.
     pub fn linearized_at(&self, x0: &[f64]) -> Result<StateSpace> {
         check_state_len("operating state x0 of (4-230)", x0, 2)?;
@@ -125,7 +125,7 @@ impl InverseSquareSystem {
     /// `B* = [[0], [x1]]`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] unless `x` has 2 entries; [`Error::NonFinite`] for a
+    /// [`Error::LengthMismatch`] unless `x` has 2 entries; [`Error::NonFinite`] for a
     /// non-finite entry or `u`; [`Error::Invalid`] when `x2 = 0` (the model is singular there).
     pub fn jacobians_at(&self, x: &[f64], u: f64) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
         check_state_len("state x of Example 4-9-3", x, 2)?;
@@ -178,10 +178,10 @@ fn check_state_len(what: &str, x: &[f64], n: usize) -> Result<()> {
     if x.len() == n {
         Ok(())
     } else {
-        Err(Error::DimensionMismatch {
+        Err(Error::LengthMismatch {
             what: what.to_string(),
-            expected: (n, 1),
-            found: (x.len(), 1),
+            expected: n,
+            found: x.len(),
         })
     }
 }

@@ -352,7 +352,8 @@ impl ActiveQuarterCar {
     ///
     /// # Errors
     /// [`crate::Error::InvalidParameter`] for negative or non-finite gains;
-    /// [`crate::Error::NonFinite`] if a gain is so large that a closed-loop entry overflows.
+    /// [`crate::Error::NonFiniteEntry`] if a gain is so large that a closed-loop entry
+    /// overflows.
     pub fn closed_loop_pd(&self, kp: f64, kd: f64) -> Result<StateSpace> {
         check_non_negative("kp", kp)?;
         check_non_negative("kd", kd)?;

@@ -218,7 +218,7 @@ impl Sampled {
     /// Several channels (one per model input) on common times: `channels[c][k]` at `times[k]`.
     ///
     /// # Errors
-    /// [`Error::Empty`] without samples or channels; [`Error::DimensionMismatch`] if a channel's
+    /// [`Error::Empty`] without samples or channels; [`Error::LengthMismatch`] if a channel's
     /// length differs from the times'; [`Error::NonFinite`] for a non-finite time or value;
     /// [`Error::Invalid`] if the times are not strictly increasing.
     pub fn multi(times: Vec<f64>, channels: Vec<Vec<f64>>, hold: Hold) -> Result<Sampled> {
@@ -247,10 +247,10 @@ impl Sampled {
         let mut values = Vec::with_capacity(times.len() * channels.len());
         for (c, ch) in channels.iter().enumerate() {
             if ch.len() != times.len() {
-                return Err(Error::DimensionMismatch {
+                return Err(Error::LengthMismatch {
                     what: format!("sampled channel {c} (one value per sample time)"),
-                    expected: (times.len(), 1),
-                    found: (ch.len(), 1),
+                    expected: times.len(),
+                    found: ch.len(),
                 });
             }
             crate::error::check_finite(&format!("sampled channel {c}"), ch)?;

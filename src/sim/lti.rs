@@ -180,7 +180,7 @@ impl LtiPropagator {
     /// first, then one addition).
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] naming the slice whose length does not fit.
+    /// [`Error::LengthMismatch`] naming the slice whose length does not fit.
     pub fn step(
         &self,
         x: &[f64],
@@ -198,10 +198,10 @@ impl LtiPropagator {
             ("output slice out", out.len(), n),
         ] {
             if len != want {
-                return Err(Error::DimensionMismatch {
+                return Err(Error::LengthMismatch {
                     what: what.into(),
-                    expected: (want, 1),
-                    found: (len, 1),
+                    expected: want,
+                    found: len,
                 });
             }
         }

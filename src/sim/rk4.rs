@@ -87,7 +87,7 @@ impl Rk4 {
     /// sampled at `t`, `t + dt/2` and `t + dt`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if the input or `x0` do not fit the system (checked before
+    /// [`Error::LengthMismatch`] if the input or `x0` do not fit the system (checked before
     /// the loop); [`Error::NonFinite`] for a non-finite `x0`; [`Error::Diverged`] if the state
     /// stops being finite; [`Error::InvalidParameter`] for `Record::every(0)`; bad times as
     /// [`Grid::new`].
@@ -216,7 +216,7 @@ impl Rk4 {
     /// finite.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if `x`, `work` or an input slice does not fit the model.
+    /// [`Error::LengthMismatch`] if `x`, `work` or an input slice does not fit the model.
     ///
     /// ```
     /// use dynsys::sim::{Dynamics, Rk4, Rk4Work, Scalar};
@@ -255,10 +255,10 @@ impl Rk4 {
             ("input u1", u1.len(), m),
         ] {
             if len != want {
-                return Err(Error::DimensionMismatch {
+                return Err(Error::LengthMismatch {
                     what: what.into(),
-                    expected: (want, 1),
-                    found: (len, 1),
+                    expected: want,
+                    found: len,
                 });
             }
         }
@@ -293,17 +293,17 @@ pub(crate) fn check_input_index(input: usize, m: usize) -> Result<()> {
 /// inputs, and that `x0` is finite.
 pub(crate) fn check_dims(n: usize, m: usize, input_len: usize, x0: &[f64]) -> Result<()> {
     if input_len != m {
-        return Err(Error::DimensionMismatch {
+        return Err(Error::LengthMismatch {
             what: "input signal (values per time must equal the model's inputs)".into(),
-            expected: (m, 1),
-            found: (input_len, 1),
+            expected: m,
+            found: input_len,
         });
     }
     if x0.len() != n {
-        return Err(Error::DimensionMismatch {
+        return Err(Error::LengthMismatch {
             what: "initial state x0 (length must equal the model's states)".into(),
-            expected: (n, 1),
-            found: (x0.len(), 1),
+            expected: n,
+            found: x0.len(),
         });
     }
     crate::error::check_finite("initial state x0", x0)

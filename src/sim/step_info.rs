@@ -113,7 +113,7 @@ impl StepInfo {
     /// (the last sample if `None`).
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if `t` and `y` differ in length; [`Error::Empty`] for no
+    /// [`Error::LengthMismatch`] if `t` and `y` differ in length; [`Error::Empty`] for no
     /// samples; [`Error::NonFinite`] for a non-finite sample or time;
     /// [`Error::InvalidParameter`] for a zero or non-finite steady-state value, rise limits not
     /// in `0 <= lo < hi <= 1`, or a threshold not in (0, 1).
@@ -136,10 +136,10 @@ impl StepInfo {
         options: &StepInfoOptions,
     ) -> Result<StepInfo> {
         if t.len() != y.len() {
-            return Err(Error::DimensionMismatch {
+            return Err(Error::LengthMismatch {
                 what: "signal y (must have one value per time)".into(),
-                expected: (t.len(), 1),
-                found: (y.len(), 1),
+                expected: t.len(),
+                found: y.len(),
             });
         }
         if y.is_empty() {

@@ -70,7 +70,8 @@ fn doubly_driven_signals() {
         &["y"],
     )
     .unwrap_err();
-    assert_eq!(e, Error::DuplicateSignal { name: "u".into() });
+    assert_eq!(e, Error::DuplicateInput { name: "u".into() });
+    assert!(e.to_string().contains("listed more than once"), "{e}");
 }
 
 #[test]
@@ -130,9 +131,9 @@ fn dimension_mismatches() {
     assert!(
         matches!(
             e,
-            Error::DimensionMismatch {
-                expected: (2, 1),
-                found: (1, 1),
+            Error::LengthMismatch {
+                expected: 2,
+                found: 1,
                 ..
             }
         ),

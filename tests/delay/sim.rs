@@ -469,11 +469,11 @@ fn bad_input_is_an_error() {
     let step = |_t: f64| 1.0;
     assert!(matches!(
         sim.forced_response(&sys, &step, &[0.0, 0.0], 1.0),
-        Err(Error::DimensionMismatch { .. })
+        Err(Error::LengthMismatch { .. })
     ));
     assert!(matches!(
         sim.forced_response(&sys, &dynsys::sim::Zero(2), &[0.0], 1.0),
-        Err(Error::DimensionMismatch { .. })
+        Err(Error::LengthMismatch { .. })
     ));
     assert!(matches!(
         sim.forced_response(&lp, &step, &[f64::NAN], 1.0),

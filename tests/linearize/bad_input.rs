@@ -22,9 +22,9 @@ fn wrong_lengths_of_the_operating_point() {
     assert!(
         matches!(
             e,
-            Error::DimensionMismatch {
-                expected: (3, 1),
-                found: (2, 1),
+            Error::LengthMismatch {
+                expected: 3,
+                found: 2,
                 ..
             }
         ),
@@ -34,9 +34,9 @@ fn wrong_lengths_of_the_operating_point() {
     let e = linearize(&ball, &[0.01, 0.0, 0.07], &[]).unwrap_err();
     assert!(matches!(
         e,
-        Error::DimensionMismatch {
-            expected: (1, 1),
-            found: (0, 1),
+        Error::LengthMismatch {
+            expected: 1,
+            found: 0,
             ..
         }
     ));
@@ -80,15 +80,18 @@ fn non_finite_jacobian_at_the_kink_names_the_entry() {
     // |x1| written as sqrt(x1²): the derivative is 0/0 at x1 = 0
     let e = linearize(&SaturationSqrt { k: 2.0 }, &[0.0, 0.0], &[]).unwrap_err();
     match &e {
-        Error::NonFinite { what, index, value } => {
-            assert!(
-                what.contains("A*") && what.contains("row 1, column 0"),
-                "{what}"
-            );
-            assert_eq!(*index, 2);
+        Error::NonFiniteEntry {
+            what,
+            row,
+            column,
+            value,
+        } => {
+            assert!(what.contains("A*"), "{what}");
+            assert!(e.to_string().contains("entry (1, 0)"), "{e}");
+            assert_eq!((*row, *column), (1, 0));
             assert!(value.is_nan());
         }
-        other => panic!("expected NonFinite, got {other}"),
+        other => panic!("expected NonFiniteEntry, got {other}"),
     }
     // a step away from the kink it is fine
     assert!(linearize(&SaturationSqrt { k: 2.0 }, &[1e-3, 0.0], &[]).is_ok());
@@ -159,7 +162,7 @@ fn bad_time_varying_models() {
     ));
     assert!(matches!(
         Ltv::new(vec![0.0], a.clone(), b.clone(), c.clone(), d.clone()),
-        Err(Error::DimensionMismatch { .. })
+        Err(Error::LengthMismatch { .. })
     ));
     let wrong = vec![dmatrix![0.0], dmatrix![0.0, 1.0; 2.0, 3.0]];
     let e = Ltv::new(vec![0.0, 1.0], wrong, b.clone(), c.clone(), d.clone()).unwrap_err();
@@ -167,7 +170,7 @@ fn bad_time_varying_models() {
     let nan = vec![dmatrix![0.0], dmatrix![f64::NAN]];
     assert!(matches!(
         Ltv::new(vec![0.0, 1.0], nan, b.clone(), c.clone(), d.clone()),
-        Err(Error::NonFinite { .. })
+        Err(Error::NonFiniteEntry { .. })
     ));
     let ltv = Ltv::new(vec![0.0, 1.0], a, b, c, d).unwrap();
     assert!(matches!(ltv.at(1.5), Err(Error::InvalidParameter { .. })));
@@ -236,7 +239,7 @@ fn bad_step_and_comparison_arguments() {
         &mut work,
     )
     .unwrap_err();
-    assert!(matches!(e, Error::DimensionMismatch { .. }));
+    assert!(matches!(e, Error::LengthMismatch { .. }));
     let e = Rk4::step(
         &InverseSquareSystem,
         0.0,

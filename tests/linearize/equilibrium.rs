@@ -129,9 +129,9 @@ fn bad_unknowns_and_guesses() {
     let two = [Unknown::State(1), Unknown::State(2)];
     assert!(matches!(
         equilibrium(&ball, &x, &[0.0], &two),
-        Err(Error::DimensionMismatch {
-            expected: (3, 1),
-            found: (2, 1),
+        Err(Error::LengthMismatch {
+            expected: 3,
+            found: 2,
             ..
         })
     ));
@@ -161,7 +161,7 @@ fn bad_unknowns_and_guesses() {
     let free = [Unknown::State(1), Unknown::State(2), Unknown::Input(0)];
     assert!(matches!(
         equilibrium(&ball, &[0.01, 0.0], &[0.0], &free),
-        Err(Error::DimensionMismatch { .. })
+        Err(Error::LengthMismatch { .. })
     ));
     assert!(matches!(
         equilibrium(&ball, &[0.01, f64::NAN, 0.07], &[0.0], &free),

@@ -303,12 +303,17 @@ fn state_space_non_finite_entries() {
                 dmatrix![1.0, 0.0; 0.0, 1.0],
                 dmatrix![0.0, 0.0; 0.0, 0.0],
             ];
-            m[k][(1, 0)] = bad; // row-major index 2
+            m[k][(1, 0)] = bad; // row 1, column 0
             let [a, b, c, d] = m;
             match ss(a, b, c, d) {
-                Err(Error::NonFinite { what, index, value }) => {
+                Err(Error::NonFiniteEntry {
+                    what,
+                    row,
+                    column,
+                    value,
+                }) => {
                     assert!(what.contains(&format!("matrix {name}")), "{what}");
-                    assert_eq!(index, 2);
+                    assert_eq!((row, column), (1, 0));
                     assert!(value.is_nan() == bad.is_nan() && (bad.is_nan() || value == bad));
                 }
                 other => panic!("{name} with {bad}: {other:?}"),
@@ -317,7 +322,11 @@ fn state_space_non_finite_entries() {
     }
     assert!(matches!(
         StateSpace::from_gain(dmatrix![1.0, f64::NAN]),
-        Err(Error::NonFinite { index: 1, .. })
+        Err(Error::NonFiniteEntry {
+            row: 0,
+            column: 1,
+            ..
+        })
     ));
 }
 
@@ -372,9 +381,9 @@ fn interconnection_shape_mismatch() {
     .unwrap(); // 2 inputs, 1 output
     assert!(matches!(
         g.series(&two_in),
-        Err(Error::DimensionMismatch {
-            expected: (1, 1),
-            found: (2, 1),
+        Err(Error::LengthMismatch {
+            expected: 1,
+            found: 2,
             ..
         })
     ));
@@ -483,7 +492,10 @@ fn exercise_tf(g: &TransferFunction, other: &TransferFunction) {
             let _ = s.dc_gain();
         }
         Err(e) => assert!(
-            matches!(e, Error::Improper { .. } | Error::NonFinite { .. }),
+            matches!(
+                e,
+                Error::Improper { .. } | Error::NonFinite { .. } | Error::NonFiniteEntry { .. }
+            ),
             "{e:?}"
         ),
     }
@@ -669,7 +681,7 @@ proptest! {
                 exercise_ss(&other, &s);
             }
             Err(Error::DimensionMismatch { .. }) => prop_assert!(!shapes_ok),
-            Err(Error::NonFinite { .. }) => prop_assert!(shapes_ok && !all_finite),
+            Err(Error::NonFiniteEntry { .. }) => prop_assert!(shapes_ok && !all_finite),
             Err(e) => prop_assert!(false, "unexpected {:?}", e),
         }
     }

@@ -127,7 +127,7 @@ proptest! {
 fn bad_inputs_are_errors_not_panics() {
     assert!(matches!(
         QuadraticSystem.linearized_at(&[1.0]).unwrap_err(),
-        Error::DimensionMismatch { .. }
+        Error::LengthMismatch { .. }
     ));
     assert!(QuadraticSystem.linearized_at(&[1.0, f64::NAN]).is_err());
     let err = InverseSquareSystem

@@ -411,9 +411,9 @@ fn dimension_mismatch_is_an_error_before_the_loop() {
     let e = sim.forced_response(&ss, &u, &[0.0; 3], 1.0).unwrap_err();
     assert!(matches!(
         e,
-        Error::DimensionMismatch {
-            expected: (2, 1),
-            found: (1, 1),
+        Error::LengthMismatch {
+            expected: 2,
+            found: 1,
             ..
         }
     ));
@@ -427,7 +427,7 @@ fn dimension_mismatch_is_an_error_before_the_loop() {
     let e = sim
         .forced_response(&AsDynamics(&ss), &u2, &[0.0; 4], 1.0)
         .unwrap_err();
-    assert!(matches!(e, Error::DimensionMismatch { .. }));
+    assert!(matches!(e, Error::LengthMismatch { .. }));
     let e = sim
         .forced_response(&ss, &u2, &[0.0, f64::NAN, 0.0], 1.0)
         .unwrap_err();
