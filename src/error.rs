@@ -378,6 +378,7 @@ pub(crate) fn check_length(what: &str, found: usize, expected: usize) -> Result<
 ///
 /// # Errors
 /// [`Error::TooLarge`] naming `what`, the size and the limit.
+#[allow(dead_code)] // used by the size limits of the following commits
 pub(crate) fn check_limit(what: &str, requested: f64, limit: f64) -> Result<()> {
     if requested <= limit {
         Ok(())

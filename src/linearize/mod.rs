@@ -71,7 +71,9 @@ pub use trajectory::{Ltv, TrajectoryLinearization, linearize_trajectory};
 use nalgebra::DMatrix;
 use num_dual::Dual64;
 
-use crate::error::{Error, Result, check_finite};
+#[cfg(doc)]
+use crate::error::Error;
+use crate::error::{Result, check_finite};
 use crate::sim::Dynamics;
 use crate::ss::StateSpace;
 
