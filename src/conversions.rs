@@ -8,6 +8,7 @@
 use nalgebra::{DMatrix, DVector, RowDVector};
 
 use crate::error::{Error, Result, check_index};
+use crate::linalg::balance::frobenius;
 use crate::linalg::eigen::{eigenvalues, eigenvalues_scaled};
 use crate::linalg::tolerance::{DEPENDENT_VECTOR, rounding_bound};
 use crate::poly::Poly;
@@ -113,8 +114,9 @@ impl StateSpace {
         let b: DVector<f64> = self.b().column(input).into_owned();
         let c: RowDVector<f64> = self.c().row(output).into_owned();
         let den = Poly::from_roots(&eigenvalues(self.a())?)?;
-        let norm_a = self.a().norm();
-        let num = if d != 0.0 && d.abs() * norm_a >= b.norm() * c.norm() {
+        let norm_a = frobenius(self.a().as_slice());
+        let (nb, nc) = (frobenius(b.as_slice()), frobenius(c.as_slice()));
+        let num = if d != 0.0 && d.abs() * norm_a >= nb * nc {
             let m = self.a() - &b * &c / d;
             Poly::from_roots(&eigenvalues(&m)?)?.scale(d)
         } else {
@@ -187,7 +189,7 @@ fn zero_dynamics_numerator(
     let x = basis.transpose() * &pa * &basis;
     // zeros indistinguishable from 0 at the scale of A − b c A^r / m are exactly 0 (a motor's
     // speed output has the factor s of its angle's integrator)
-    Ok(Poly::from_roots(&eigenvalues_scaled(&x, pa.norm())?)?.scale(m))
+    Ok(Poly::from_roots(&eigenvalues_scaled(&x, frobenius(pa.as_slice()))?)?.scale(m))
 }
 
 /// An orthonormal basis (as columns) of the vectors orthogonal to every given row: modified

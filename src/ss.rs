@@ -150,10 +150,15 @@ impl StateSpace {
 
     /// Poles: eigenvalues of A, sorted by real part, then imaginary part.
     ///
-    /// Eigenvalues that the structure of A isolates (a row or column with zero off-diagonal
-    /// entries, as an integrator's column in a companion form) are taken out exactly; the rest
-    /// come from nalgebra's real Schur form of the scaled and balanced matrix. Eigenvalues within `16 n ε ‖A‖` of the origin — below the backward error of the
-    /// eigenvalue computation — are returned as exactly 0, so integrators stay integrators.
+    /// A is split into the diagonal blocks of its block-triangular form (a series connection,
+    /// an integrator's column in a companion form); a 1×1 block is an eigenvalue exactly. Each
+    /// larger block is scaled, balanced, reduced to real Schur form, and every eigenvalue
+    /// refined by Newton steps on the block's characteristic function (Hyman's method), so
+    /// the poles of a stiff realisation are as accurate as their conditioning after balancing
+    /// allows: the slow pole −1 of `1 / ((s + 1e8)(s + 1e6)(s + 1))` to rounding. A pole is
+    /// returned as exactly 0 only when 0 is an eigenvalue of its block to working precision
+    /// and the pole lies within its own rounding-error radius of 0 — integrators stay
+    /// integrators, a pole at −1e-20 stays −1e-20.
     ///
     /// # Errors
     /// [`Error::NotConverged`] if the Schur iteration fails.

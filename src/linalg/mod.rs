@@ -8,16 +8,20 @@
 //! | `dd` | double-double arithmetic (about 106 bits) |
 //! | `balance` | exact power-of-two prescaling and diagonal balancing |
 //! | `condition` | singular to working precision?, checked inverse |
-//! | `eigen` | eigenvalues: structural deflation, balancing, real Schur form, snapping to 0 |
+//! | `blocks` | block-triangular structure: diagonal blocks by strongly connected components |
+//! | `hyman` | Hyman's characteristic function of a Hessenberg matrix, Newton refinement |
+//! | `eigen` | eigenvalues: diagonal blocks, balancing, real Schur form, refinement, snapping to 0 |
 //! | `conjugate` | pairing of complex-conjugate roots (the one routine) |
 //! | `roots` | polynomial roots: closed forms, companion eigenvalues, double-double Aberth |
 //! | `phase` | continuous phase: unwrapping samples, phase from factors |
 
 pub(crate) mod balance;
+pub(crate) mod blocks;
 pub(crate) mod condition;
 pub(crate) mod conjugate;
 pub(crate) mod dd;
 pub(crate) mod eigen;
+pub(crate) mod hyman;
 pub(crate) mod phase;
 pub(crate) mod roots;
 pub(crate) mod tolerance;

@@ -15,8 +15,10 @@
 ///
 /// Their backward error is a modest multiple of `n ε ‖A‖` (Higham, *Accuracy and Stability of
 /// Numerical Algorithms*, ch. 9 and 19); 16 covers the constants of those bounds without
-/// reaching values a model really has. Used for: snapping eigenvalues within `16 n ε ‖A‖` of
-/// the origin to 0 (integrators stay integrators), the smallest-to-largest pivot ratio below
+/// reaching values a model really has. Used for: the error radius of an eigenvalue (the
+/// rounding bound of its characteristic function over the derivative, at least `16 n ε ‖B‖` of
+/// a block reduced by orthogonal similarities) within which it is snapped to 0 (integrators
+/// stay integrators), the smallest-to-largest pivot ratio below
 /// which a matrix is singular to working precision, Markov parameters `c A^k b` below their
 /// accumulated rounding error `16 (n + 1)(k + 1) ε |c| |A|^k |b|` (exactly zero), and the
 /// singular-value ratio of a singular Newton Jacobian in the equilibrium search.

@@ -399,10 +399,14 @@ fn balanced_realisation_against_companion_form() {
         }
         assert!(db < 1e-14, "balanced n = {n}: {db:e}");
         if n >= 16 {
-            assert!(dc > 20.0 * db, "companion n = {n}: {dc:e} vs {db:e}");
+            // 20x before issue 11; its balancing (no squared norms) made the companion form's
+            // evaluation better, still 10x off the balanced cascade at n = 17
+            assert!(dc > 10.0 * db, "companion n = {n}: {dc:e} vs {db:e}");
         }
-        // poles: the eigenvalues of the balanced A are the roots of the denominator; those of
-        // the companion A (entries up to 1e22 at n = 12) are lost to rounding
+        // poles: the eigenvalues of the balanced A are the roots of the denominator; so are
+        // those of the companion A (entries up to 1e22 at n = 12), since its eigenvalues are
+        // refined on its characteristic function (they were lost to rounding, 0.1 off at
+        // n = 12, before issue 11)
         if (8..=12).contains(&n) {
             let want = p.poles().unwrap();
             let far = |got: &[Complex64]| {
@@ -418,9 +422,7 @@ fn balanced_realisation_against_companion_form() {
             let (eb, ec) = (far(&b.poles().unwrap()), far(&comp.poles().unwrap()));
             println!("n = {n:2}: pole error balanced {eb:.1e}, companion {ec:.1e}");
             assert!(eb < 1e-9, "balanced poles n = {n}: {eb:e}");
-            if n == 12 {
-                assert!(ec > 0.1, "companion poles n = {n}: {ec:e}");
-            }
+            assert!(ec < 1e-9, "companion poles n = {n}: {ec:e}");
         }
     }
 }
