@@ -216,15 +216,21 @@ impl Poly {
 
     /// The roots, each with its multiplicity (complex conjugate pairs for complex roots).
     ///
-    /// Degree 1 and 2 use closed forms written the numerically stable way (no cancellation in
-    /// the quadratic formula). Higher degrees: roots at the origin are taken out exactly, then the
-    /// eigenvalues of the balanced companion matrix (nalgebra's real Schur form) are refined by
-    /// a few Newton steps on the polynomial, each step kept only if it reduces |p(r)|.
+    /// Roots at the origin are taken out exactly. Then the variable is scaled, `s = σ t` with σ
+    /// a power of two near the geometric mean of the roots' magnitudes (exact), so that
+    /// coefficients over a wide range do not cost the small roots. Degree 1 and 2 use closed
+    /// forms written the numerically stable way (no cancellation in the quadratic formula).
+    /// Higher degrees: the eigenvalues of the balanced companion matrix (real Schur form),
+    /// refined by Newton steps on the polynomial; should a root's backward error
+    /// `|p(r)| / Σ |c_k| |r|^k` exceed `16 (n + 1) ε` (the companion matrix of
+    /// `s³ + 1e32 s² + 1e32 s + 1e32` loses `−½ ± 0.87j` next to `−1e32`), all roots come
+    /// from Aberth's iteration started on the circles of the Newton polygon. Every root
+    /// returned has a backward error within `16 (n + 1) ε`.
     ///
     /// # Errors
     /// [`Error::NonFinite`] for non-finite coefficients, [`Error::Invalid`] for the zero
-    /// polynomial (every number is a root) and when dividing by the leading coefficient
-    /// overflows, [`Error::NotConverged`] if the eigenvalue iteration fails.
+    /// polynomial (every number is a root) and when a root lies beyond the range of f64,
+    /// [`Error::NotConverged`] if no method gives every root a small backward error.
     ///
     /// ```
     /// use dynsys::Poly;

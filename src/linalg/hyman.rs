@@ -18,6 +18,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::tolerance::rounding_bound;
+use super::wide::cdiv;
 
 /// Newton steps refining an eigenvalue: one or two take a backward-stable Schur eigenvalue to
 /// the accuracy of the characteristic function; a third is a margin.
@@ -124,7 +125,7 @@ pub(crate) fn refine(h: &DMatrix<f64>, mu: Complex64, others: &[Complex64]) -> (
         if v.f.norm() == 0.0 || v.df.norm() == 0.0 {
             break;
         }
-        let step = v.f / v.df;
+        let step = cdiv(v.f, v.df);
         let moved = (mu - step - mu).norm();
         if !(step.re.is_finite() && step.im.is_finite()) || moved >= 0.5 * gap {
             break;

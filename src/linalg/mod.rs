@@ -13,6 +13,7 @@
 //! | `eigen` | eigenvalues: diagonal blocks, balancing, real Schur form, refinement, snapping to 0 |
 //! | `conjugate` | pairing of complex-conjugate roots (the one routine) |
 //! | `roots` | polynomial roots: closed forms, companion eigenvalues, double-double Aberth |
+//! | `wide` | roots over wide coefficient ranges: variable scaling, backward error, f64 Aberth |
 //! | `phase` | continuous phase: unwrapping samples, phase from factors |
 
 pub(crate) mod balance;
@@ -25,3 +26,4 @@ pub(crate) mod hyman;
 pub(crate) mod phase;
 pub(crate) mod roots;
 pub(crate) mod tolerance;
+pub(crate) mod wide;

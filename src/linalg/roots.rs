@@ -10,15 +10,19 @@ use num_complex::Complex64;
 
 use super::conjugate::{pair_conjugates, symmetrize_conjugates};
 use super::dd::Dd;
-use super::eigen::{schur_budget, schur_eigenvalues};
-use super::tolerance::{ABERTH_ACCEPTED, ABERTH_CONVERGED, DD_REAL_ROOT, DISTINCT_ROOTS};
+use super::eigen::schur_eigenvalues;
+use super::tolerance::{
+    ABERTH_ACCEPTED, ABERTH_CONVERGED, DD_REAL_ROOT, DISTINCT_ROOTS, ROOT_BACKWARD_ERROR,
+};
+use super::wide::{aberth, backward_error, ldexp, polish, scale_variable};
 use crate::error::{Error, Result, check_finite};
 
 /// Beyond `1e150` (or below `1e-150`) `b² − 4c` of a quadratic over- or underflows, and
 /// [`quadratic_roots`] rescales first (`√f64::MAX ≈ 1.3e154`).
 const QUADRATIC_RANGE: f64 = 1e150;
 
-/// Newton steps polishing each companion eigenvalue (each kept only if it reduces `|p(z)|`):
+/// Newton steps polishing each companion eigenvalue (each kept only if it reduces its backward
+/// error):
 /// one or two take a backward-stable eigenvalue to the root's own conditioning; a third is
 /// a margin.
 const POLISH_STEPS: usize = 3;
@@ -48,18 +52,24 @@ pub(crate) fn derivative(c: &[f64]) -> Vec<f64> {
 }
 
 /// Roots of `c[0] s^n + … + c[n]` (finite, `c[0] ≠ 0`), each with its multiplicity, complex
-/// roots in conjugate pairs.
+/// roots in conjugate pairs, each with a small backward error.
 ///
-/// Roots at the origin (trailing zero coefficients) are taken out exactly. Of the rest, made
-/// monic: degree 1 and 2 by closed forms ([`quadratic_roots`]); higher degrees by the
-/// eigenvalues of the companion matrix (structural deflation, balancing, real Schur form),
-/// each refined by a few Newton steps on the polynomial kept only if they reduce `|p(r)|`,
-/// and made exactly conjugate again after.
+/// Roots at the origin (trailing zero coefficients) are taken out exactly. The rest:
+/// * degree 1: `−c1 / c0`;
+/// * degree ≥ 2: the variable is scaled first, `s = σ t` with σ a power of two near the
+///   geometric mean of the roots' magnitudes, and the coefficients by a power of two (both
+///   exact, [`scale_variable`](super::wide::scale_variable)); degree 2 by the closed form
+///   ([`quadratic_roots`]); higher degrees by the eigenvalues of the companion matrix
+///   (balanced, real Schur form, refined on its characteristic function), each polished by
+///   Newton steps on the polynomial and made exactly conjugate again. When a root's backward
+///   error `|p(r)| / Σ |c_k| |r|^k` exceeds [`ROOT_BACKWARD_ERROR`] — a companion matrix
+///   loses the small roots next to a large one — all roots come from Aberth's iteration
+///   started on the circles of the Newton polygon ([`aberth`]).
 ///
 /// # Errors
-/// [`Error::Invalid`] for the zero polynomial and when dividing by the leading coefficient
-/// overflows (`what()` names the polynomial in the message); [`Error::NotConverged`] if the
-/// eigenvalue iteration fails.
+/// [`Error::Invalid`] for the zero polynomial and when a root lies beyond the range of f64
+/// (`what()` names the polynomial in the message); [`Error::NotConverged`] if no method gives
+/// every root a backward error within [`ROOT_BACKWARD_ERROR`].
 pub(crate) fn roots(c: &[f64], what: impl FnOnce() -> String) -> Result<Vec<Complex64>> {
     let k0 = c.iter().rev().take_while(|&&v| v == 0.0).count();
     if k0 == c.len() {
@@ -69,44 +79,77 @@ pub(crate) fn roots(c: &[f64], what: impl FnOnce() -> String) -> Result<Vec<Comp
     }
     let mut roots = vec![Complex64::new(0.0, 0.0); k0];
     let rest = &c[..c.len() - k0];
-    let k = 1.0 / rest[0];
-    let p: Vec<f64> = rest.iter().map(|v| v * k).collect();
-    if p.iter().any(|v| !v.is_finite()) {
-        return Err(Error::Invalid {
-            what: format!(
-                "roots of {}: dividing by the leading coefficient overflows f64 (the roots are \
-                 beyond its range)",
-                what()
-            ),
-        });
-    }
-    let n = p.len() - 1;
+    let n = rest.len() - 1;
+    let beyond = |what: String| Error::Invalid {
+        what: format!("roots of {what}: a root lies beyond the range of f64"),
+    };
     match n {
         0 => {}
-        1 => roots.push(Complex64::new(-p[1], 0.0)),
-        2 => roots.extend(quadratic_roots(p[1], p[2])),
+        1 => {
+            let r = -rest[1] / rest[0];
+            if !r.is_finite() {
+                return Err(beyond(what()));
+            }
+            roots.push(Complex64::new(r, 0.0));
+        }
         _ => {
-            let mut comp = DMatrix::<f64>::zeros(n, n);
-            for j in 0..n {
-                comp[(0, j)] = -p[j + 1];
+            let (q, e) = scale_variable(rest);
+            if q[0] == 0.0 || q[n] == 0.0 {
+                return Err(beyond(what()));
             }
-            for i in 1..n {
-                comp[(i, i - 1)] = 1.0;
+            let scaled = if n == 2 {
+                let (b, c) = (q[1] / q[0], q[2] / q[0]);
+                if !(b.is_finite() && c.is_finite()) {
+                    return Err(beyond(what()));
+                }
+                quadratic_roots(b, c).to_vec()
+            } else {
+                scaled_roots(&q, n)?
+            };
+            for z in scaled {
+                let r = Complex64::new(ldexp(z.re, e), ldexp(z.im, e));
+                if !(r.re.is_finite() && r.im.is_finite()) {
+                    return Err(beyond(what()));
+                }
+                roots.push(r);
             }
-            let eig = schur_eigenvalues(comp).ok_or_else(|| Error::NotConverged {
-                what: "companion-matrix eigenvalues (Schur iteration)".into(),
-                iterations: schur_budget(n),
-                residual: f64::NAN,
-            })?;
-            let dp = derivative(&p);
-            for z in eig.iter() {
-                roots.push(polish_root(&p, &dp, *z));
-            }
-            // polishing may break exact conjugacy; restore it
-            symmetrize_conjugates(&mut roots[k0..]);
         }
     }
     Ok(roots)
+}
+
+/// Roots of the scaled polynomial `q` of degree `n ≥ 3` (see [`roots`]).
+fn scaled_roots(q: &[f64], n: usize) -> Result<Vec<Complex64>> {
+    let accept = ROOT_BACKWARD_ERROR * (n + 1) as f64;
+    let lead = q[0];
+    let p: Vec<f64> = q.iter().map(|v| v / lead).collect();
+    if p.iter().all(|v| v.is_finite()) {
+        let mut comp = DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            comp[(0, j)] = -p[j + 1];
+        }
+        for i in 1..n {
+            comp[(i, i - 1)] = 1.0;
+        }
+        if let Some(eig) = schur_eigenvalues(comp) {
+            let mut r: Vec<Complex64> = eig.iter().map(|z| polish(q, *z, POLISH_STEPS)).collect();
+            // polishing may break exact conjugacy; restore it
+            symmetrize_conjugates(&mut r);
+            let worst = r.iter().map(|z| backward_error(q, *z)).fold(0.0, f64::max);
+            if worst <= accept && r.len() == n {
+                return Ok(r);
+            }
+        }
+    }
+    let (r, worst) = aberth(q, accept);
+    if worst > accept {
+        return Err(Error::NotConverged {
+            what: format!("roots of a degree-{n} polynomial (companion matrix, then Aberth)"),
+            iterations: 0,
+            residual: worst,
+        });
+    }
+    Ok(r)
 }
 
 /// Roots of s^2 + b s + c without cancellation (and without overflow: b and c are scaled by
@@ -144,27 +187,6 @@ pub(crate) fn quadratic_roots(b: f64, c: f64) -> [Complex64; 2] {
         let im = 0.5 * (-disc).sqrt();
         [Complex64::new(re, im), Complex64::new(re, -im)]
     }
-}
-
-/// Up to [`POLISH_STEPS`] Newton steps `z − p(z) / p'(z)` on the polynomial `p` (derivative
-/// `dp`), each kept only if it reduces `|p(z)|`.
-pub(crate) fn polish_root(p: &[f64], dp: &[f64], mut z: Complex64) -> Complex64 {
-    let mut fz = horner(p, z).norm();
-    for _ in 0..POLISH_STEPS {
-        let d = horner(dp, z);
-        if d.norm() == 0.0 {
-            break;
-        }
-        let cand = z - horner(p, z) / d;
-        let fc = horner(p, cand).norm();
-        if cand.re.is_finite() && cand.im.is_finite() && fc < fz {
-            z = cand;
-            fz = fc;
-        } else {
-            break;
-        }
-    }
-    z
 }
 
 /// Roots of `Σ c_k z^k` (c lowest power first, double-double, `c[n] ≠ 0`) by the

@@ -43,6 +43,13 @@ pub(crate) const DEPENDENT_VECTOR: f64 = 1e-12;
 // ---------------------------------------------------------------------------------------------
 // roots of polynomials
 
+/// Backward error accepted of each computed root `r` of a degree-n polynomial, per degree:
+/// `|p(r)| / Σ |c_k| |r|^k ≤ 16 (n + 1) ε` (the factor times `n + 1`). A backward-stable
+/// method leaves a modest multiple of `n ε`; Newton polishing less. A root beyond it was lost
+/// (a companion matrix's small roots next to a large one) and is found again by Aberth's
+/// iteration; a root still beyond it is an error, not a value.
+pub(crate) const ROOT_BACKWARD_ERROR: f64 = ROUNDING_FACTOR * f64::EPSILON;
+
 /// A root `r` with positive imaginary part and a root `l` with negative imaginary part are a
 /// complex-conjugate pair when `|conj(l) − r| ≤ 1e-6 |r|`.
 ///

@@ -88,3 +88,86 @@ fn tiny_poles_are_not_snapped_to_zero() {
         Complex64::new(0.0, 0.0)
     );
 }
+
+// ------------------------------------------------------------------ wide coefficient ranges
+
+/// Backward error `|p(r)| / Σ |c_k| |r|^k` of a root, evaluated on the reversed polynomial
+/// for `|r| > 1` (no overflow): independent of the crate's root finder.
+fn backward_error(c: &[f64], r: Complex64) -> f64 {
+    let (z, coeffs): (Complex64, Vec<f64>) = if r.norm() <= 1.0 {
+        (r, c.to_vec())
+    } else {
+        // 1 / r by the conjugate over |r|², scaled first (num-complex's `1 / r` overflows)
+        let m = r.norm();
+        let u = r / m;
+        (u.conj() / m, c.iter().rev().copied().collect())
+    };
+    let (mut f, mut fa) = (Complex64::new(0.0, 0.0), 0.0);
+    for &k in &coeffs {
+        f = f * z + k;
+        fa = fa * z.norm() + k.abs();
+    }
+    f.norm() / fa
+}
+
+/// The cases: `s³ + 1e32 s² + 1e32 s + 1e32` gave [−1e32, 0, 0] (true: −1e32 and
+/// −½ ± 0.866j); `−8.2 s³ + 1e300` gave three zeros.
+#[test]
+fn wide_coefficient_ranges_keep_every_root() {
+    let c = [1.0, 1e32, 1e32, 1e32];
+    let r = Poly::new(&c).unwrap().roots().unwrap();
+    assert_eq!(r.len(), 3);
+    let half = Complex64::new(-0.5, 0.75f64.sqrt());
+    assert!(
+        r.iter().any(|z| rel(z.re, -1e32) < 1e-15 && z.im == 0.0),
+        "{r:?}"
+    );
+    assert!(r.iter().any(|z| (z - half).norm() < 1e-15), "{r:?}");
+    assert!(r.iter().any(|z| (z - half.conj()).norm() < 1e-15), "{r:?}");
+    for z in &r {
+        assert!(backward_error(&c, *z) < 1e-15, "{z}");
+    }
+    // −8.2 s³ + 1e300: three roots of magnitude (1e300 / 8.2)^(1/3), one real
+    let c = [-8.2, 0.0, 0.0, 1e300];
+    let r = Poly::new(&c).unwrap().roots().unwrap();
+    let m = (1e300f64 / 8.2).cbrt();
+    assert_eq!(r.len(), 3);
+    for z in &r {
+        assert!(rel(z.norm(), m) < 1e-14, "{z} vs {m:e}");
+        assert!(backward_error(&c, *z) < 1e-15, "{z}");
+    }
+    assert!(r.iter().any(|z| z.im == 0.0 && rel(z.re, m) < 1e-14));
+}
+
+/// Random polynomials with coefficients spread over ±150 decades: every root carries a small
+/// backward error (or the call is an error, never a wrong root).
+#[test]
+fn every_root_carries_a_small_backward_error() {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for trial in 0..300 {
+        let n = 3 + trial % 8;
+        let c: Vec<f64> = (0..=n)
+            .map(|_| (2.0 * uniform() - 1.0) * 10f64.powf(300.0 * uniform() - 150.0))
+            .collect();
+        let p = Poly::new(&c).unwrap();
+        match p.roots() {
+            Ok(r) => {
+                assert_eq!(r.len(), n);
+                for z in &r {
+                    let eta = backward_error(&c, *z);
+                    assert!(eta < 1e-13, "{c:?}: root {z} has backward error {eta:e}");
+                }
+            }
+            Err(e) => assert!(
+                matches!(e, Error::Invalid { .. } | Error::NotConverged { .. }),
+                "{e}"
+            ),
+        }
+    }
+}
