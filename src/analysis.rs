@@ -6,8 +6,10 @@ use nalgebra::{DMatrix, FullPivLU};
 use num_complex::Complex64;
 
 use crate::error::{Error, Result};
-use crate::linalg::condition::well_conditioned;
+use crate::linalg::balance::balanced_similarity;
+use crate::linalg::deflate::zero_part;
 use crate::linalg::phase::unwrap;
+use crate::linalg::tolerance::rounding_bound;
 use crate::poly::Poly;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
@@ -172,29 +174,94 @@ impl TransferFunction {
 }
 
 impl StateSpace {
-    /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m).
+    /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m), each entry the limit `s → 0+` of its
+    /// transfer function.
     ///
-    /// Where A is singular, each entry is the limit `s → 0+` of its transfer function (as
-    /// [`TransferFunction::dc_gain`]): ±∞ where an integrator reaches the output, finite where
-    /// it does not (the dc motor's speed has a finite gain although its A is singular).
+    /// Without a pole at the origin, `A X = B` is solved on the balanced realisation (full
+    /// pivoting). With `k` poles at the origin ([`poles`](StateSpace::poles) exactly 0), the
+    /// result is computed **structurally**: the eigenvalue-0 part is split off by orthogonal
+    /// similarities and a decoupling Sylvester equation, `G(s) = Ĉ1 (sI − N)⁻¹ B̂1 +
+    /// Ĉ2 (sI − M)⁻¹ B̂2 + D` with `N` nilpotent and `M` invertible. The first term is purely
+    /// polar, `Σ_l Ĉ1 N^l B̂1 / s^{l+1}`: an entry is ±∞ (the sign of its limit from
+    /// `s → 0+`, as [`TransferFunction::dc_gain`]) where one of its polar coefficients is
+    /// above its rounding-error bound, and `D − Ĉ2 M⁻¹ B̂2` elsewhere. So an integrator that an
+    /// entry cannot see — uncontrollable from its input or unobservable from its output —
+    /// gives that entry its finite gain, without the rounded numerator of its transfer
+    /// function having to keep an exact zero at the origin (python-control's
+    /// `test_dc_gain_integrator` system: entry (0, 3) is `2 s / (s − 2)³`, gain 0).
     ///
     /// # Errors
-    /// As [`transfer_function`](Self::transfer_function), used for singular A.
+    /// As [`poles`](StateSpace::poles); [`Error::Singular`] if the part without the poles at
+    /// the origin is singular to working precision after all.
     pub fn dc_gain(&self) -> Result<DMatrix<f64>> {
         let n = self.n_states();
         if n == 0 {
             return Ok(self.d().clone());
         }
-        let lu = FullPivLU::new(self.a().clone());
-        if well_conditioned(&lu)
-            && let Some(x) = lu.solve(self.b())
-        {
-            return Ok(self.d() - self.c() * x);
+        let k = self
+            .poles()?
+            .iter()
+            .filter(|p| p.re == 0.0 && p.im == 0.0)
+            .count();
+        if k == 0 {
+            // on the balanced realisation: (T⁻¹ A T)(T⁻¹ X) = T⁻¹ B, C X = (C T)(T⁻¹ X)
+            let (a, t) = balanced_similarity(self.a());
+            let mut b = self.b().clone();
+            let mut c = self.c().clone();
+            for i in 0..n {
+                b.row_mut(i).unscale_mut(t[i]);
+                c.column_mut(i).scale_mut(t[i]);
+            }
+            let lu = FullPivLU::new(a);
+            if let Some(x) = lu.solve(&b) {
+                let g = self.d() - c * x;
+                if g.iter().all(|v| v.is_finite()) {
+                    return Ok(g);
+                }
+            }
+            return Err(Error::Singular {
+                what: "A in the dc gain −C A⁻¹ B + D (no pole at the origin, yet A is \
+                       singular to working precision)"
+                    .into(),
+            });
         }
-        let mut g = DMatrix::zeros(self.n_outputs(), self.n_inputs());
+        let zp = zero_part(self.a(), k).ok_or_else(|| Error::Singular {
+            what: format!("the part of A without its {k} poles at the origin, in the dc gain"),
+        })?;
+        let (q1, q2) = (zp.q.columns(0, k), zp.q.columns(k, n - k));
+        let (b1, b2) = (q1.transpose() * self.b(), q2.transpose() * self.b());
+        let c1 = self.c() * q1;
+        let c2 = self.c() * q2 + &c1 * &zp.y;
+        let bh1 = &b1 - &zp.y * &b2;
+        let finite = self.d() - &c2 * &zp.m_inv * &b2;
+        // magnitudes for the rounding bounds of the polar coefficients Ĉ1 N^l B̂1
+        let (abs_c1, abs_n) = ((self.c().abs()) * q1.abs(), zp.n.abs());
+        let abs_b1 = q1.abs().transpose() * self.b().abs()
+            + zp.y.abs() * (q2.abs().transpose() * self.b().abs());
+        let mut g = finite;
+        let (mut coef, mut mag) = (c1.clone() * &bh1, abs_c1.clone() * &abs_b1);
+        let mut nl = DMatrix::<f64>::identity(k, k);
+        let mut nl_abs = DMatrix::<f64>::identity(k, k);
+        let mut polar: Vec<(DMatrix<f64>, DMatrix<f64>)> = Vec::with_capacity(k);
+        for l in 0..k {
+            if l > 0 {
+                nl = &nl * &zp.n;
+                nl_abs = &nl_abs * &abs_n;
+                coef = &c1 * &nl * &bh1;
+                mag = &abs_c1 * &nl_abs * &abs_b1;
+            }
+            polar.push((coef.clone(), mag.clone()));
+        }
         for i in 0..self.n_outputs() {
             for j in 0..self.n_inputs() {
-                g[(i, j)] = self.transfer_function(i, j)?.dc_gain();
+                // the highest power of 1/s with a coefficient above its rounding bound
+                let lead = polar
+                    .iter()
+                    .rev()
+                    .find(|(c, m)| c[(i, j)].abs() > rounding_bound(2 * n + 2, m[(i, j)]));
+                if let Some((c, _)) = lead {
+                    g[(i, j)] = f64::INFINITY.copysign(c[(i, j)]);
+                }
             }
         }
         Ok(g)

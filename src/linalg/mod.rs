@@ -8,6 +8,7 @@
 //! | `dd` | double-double arithmetic (about 106 bits) |
 //! | `balance` | exact power-of-two prescaling and diagonal balancing |
 //! | `condition` | singular to working precision?, checked inverse |
+//! | `deflate` | the eigenvalue-0 part of a matrix split off (orthogonal stages, Sylvester) |
 //! | `blocks` | block-triangular structure: diagonal blocks by strongly connected components |
 //! | `hyman` | Hyman's characteristic function of a Hessenberg matrix, Newton refinement |
 //! | `eigen` | eigenvalues: diagonal blocks, balancing, real Schur form, refinement, snapping to 0 |
@@ -21,6 +22,7 @@ pub(crate) mod blocks;
 pub(crate) mod condition;
 pub(crate) mod conjugate;
 pub(crate) mod dd;
+pub(crate) mod deflate;
 pub(crate) mod eigen;
 pub(crate) mod hyman;
 pub(crate) mod phase;

@@ -171,3 +171,68 @@ fn every_root_carries_a_small_backward_error() {
         }
     }
 }
+
+// ------------------------------------------------------------------ structural dc gains
+
+/// python-control's `test_dc_gain_integrator` system (`control/tests/statesp_test.py`): A
+/// upper triangular, first column 0, 2 elsewhere on and above the diagonal, B = C = I, D = 0.
+/// Worked by hand: with u on input j, `s x0 = 2 (x1 + … + x4)` and `(s − 2) x1` equal
+/// `2 (x2 + … + x4)`, so x0 = x1 for j ≥ 2: G(0,2) = 2/(s−2)², G(0,3) = 2s/(s−2)³,
+/// G(0,4) = 2s²/(s−2)⁴ have finite gains ½, 0, 0 where the mode at 0 cannot be seen;
+/// G(0,0) = 1/s and G(0,1) = 2/(s(s−2)) are ±∞. (python-control answers ∞ for every entry:
+/// its test asks for that; the limits are these.) Before: (0,3) was −∞, (0,4) −5.9e-17.
+#[test]
+fn dc_gain_with_an_integrator_that_some_entries_cannot_see() {
+    let n = 5;
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    for i in 0..n {
+        for j in i..n {
+            a[(i, j)] = 2.0;
+        }
+    }
+    a[(0, 0)] = 0.0;
+    let ss = StateSpace::new(
+        a,
+        DMatrix::identity(n, n),
+        DMatrix::identity(n, n),
+        DMatrix::zeros(n, n),
+    )
+    .unwrap();
+    let g = ss.dc_gain().unwrap();
+    assert_eq!(g[(0, 0)], f64::INFINITY);
+    assert_eq!(g[(0, 1)], f64::NEG_INFINITY);
+    assert!((g[(0, 2)] - 0.5).abs() < 1e-14, "{g}");
+    assert!(g[(0, 3)].abs() < 1e-14, "{g}");
+    assert!(g[(0, 4)].abs() < 1e-14, "{g}");
+    // rows 1 … 4 see no integrator: the inverse of the lower-right block, −A22⁻¹
+    let a22 = ss.a().view((1, 1), (4, 4)).clone_owned();
+    let want = -a22.try_inverse().unwrap();
+    for i in 1..n {
+        assert_eq!(g[(i, 0)], 0.0, "{g}");
+        for j in 1..n {
+            assert!((g[(i, j)] - want[(i - 1, j - 1)]).abs() < 1e-14, "{g}");
+        }
+    }
+}
+
+/// The motor's speed sees none of its angle's integrator; its angle does (a double check
+/// against the transfer functions' own dc gains).
+#[test]
+fn dc_gain_of_the_motor_entry_by_entry() {
+    let motor = dynsys::models::dc_motor::DcMotor::default().state_space();
+    let g = motor.dc_gain().unwrap();
+    for i in 0..3 {
+        for j in 0..2 {
+            let want = motor.transfer_function(i, j).unwrap().dc_gain();
+            if want.is_finite() {
+                assert!(
+                    (g[(i, j)] - want).abs() <= 1e-12 * want.abs().max(1e-12),
+                    "({i},{j}): {g}"
+                );
+            } else {
+                assert_eq!(g[(i, j)], want, "({i},{j})");
+            }
+        }
+    }
+    assert_eq!(g[(2, 0)], f64::INFINITY);
+}
