@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, FullPivLU};
 use num_complex::Complex64;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, check_finite_matrix};
 use crate::linalg::balance::balanced_similarity;
 use crate::linalg::deflate::zero_part;
 use crate::linalg::phase::unwrap;
@@ -192,7 +192,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// As [`poles`](StateSpace::poles); [`Error::Singular`] if the part without the poles at
-    /// the origin is singular to working precision after all.
+    /// the origin is singular to working precision after all; [`Error::NonFiniteEntry`] if a
+    /// finite gain overflows f64.
     pub fn dc_gain(&self) -> Result<DMatrix<f64>> {
         let n = self.n_states();
         if n == 0 {
@@ -215,9 +216,8 @@ impl StateSpace {
             let lu = FullPivLU::new(a);
             if let Some(x) = lu.solve(&b) {
                 let g = self.d() - c * x;
-                if g.iter().all(|v| v.is_finite()) {
-                    return Ok(g);
-                }
+                check_finite_matrix("dc gain (it overflows f64)", &g)?;
+                return Ok(g);
             }
             return Err(Error::Singular {
                 what: "A in the dc gain −C A⁻¹ B + D (no pole at the origin, yet A is \
@@ -238,6 +238,7 @@ impl StateSpace {
         let (abs_c1, abs_n) = ((self.c().abs()) * q1.abs(), zp.n.abs());
         let abs_b1 = q1.abs().transpose() * self.b().abs()
             + zp.y.abs() * (q2.abs().transpose() * self.b().abs());
+        check_finite_matrix("dc gain (it overflows f64)", &finite)?;
         let mut g = finite;
         let (mut coef, mut mag) = (c1.clone() * &bh1, abs_c1.clone() * &abs_b1);
         let mut nl = DMatrix::<f64>::identity(k, k);

@@ -187,12 +187,19 @@ impl Poly {
         Poly::from_vec_unchecked(self.coeffs.iter().map(|c| c * k).collect())
     }
 
-    /// The monic polynomial (leading coefficient 1); the zero polynomial stays zero.
+    /// The monic polynomial (leading coefficient 1); the zero polynomial stays zero. A
+    /// subnormal leading coefficient is divided by directly (its reciprocal overflows); where
+    /// the monic coefficients themselves overflow they are infinite, as `f64` arithmetic gives.
     pub fn monic(&self) -> Poly {
         if self.is_zero() {
-            self.clone()
+            return self.clone();
+        }
+        let lead = self.leading();
+        let k = 1.0 / lead;
+        if k.is_finite() {
+            self.scale(k)
         } else {
-            self.scale(1.0 / self.leading())
+            Poly::from_vec_unchecked(self.coeffs.iter().map(|c| c / lead).collect())
         }
     }
 

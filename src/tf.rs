@@ -7,6 +7,7 @@ use approx::RelativeEq;
 use num_complex::Complex64;
 
 use crate::error::{Error, Result};
+use crate::linalg::wide::cdiv;
 pub use crate::lti::FeedbackSign;
 use crate::poly::{Poly, forward_ops};
 
@@ -184,8 +185,33 @@ impl TransferFunction {
     }
 
     /// `G(s)` at a complex `s`.
+    ///
+    /// At a pole — a root of the denominator that the numerator does not share — the value is
+    /// `inf + inf j` (infinite magnitude), as [`StateSpace::eval`](crate::StateSpace::eval)
+    /// gives there. At a root the numerator shares, the value is the limit (the quotient of the
+    /// first derivatives that do not both vanish there, l'Hôpital), so `(s + 1) / (s + 1)` is 1
+    /// at `s = −1`. The quotient is taken without overflow of `|D(s)|²` (Smith's algorithm).
     pub fn eval(&self, s: Complex64) -> Complex64 {
-        self.num.eval_complex(s) / self.den.eval_complex(s)
+        let (mut num, mut den) = (self.num.clone(), self.den.clone());
+        loop {
+            let (n, d) = (num.eval_complex(s), den.eval_complex(s));
+            if d != Complex64::new(0.0, 0.0) {
+                return cdiv(n, d);
+            }
+            if n != Complex64::new(0.0, 0.0) {
+                return Complex64::new(f64::INFINITY, f64::INFINITY);
+            }
+            if num.is_zero() || den.is_zero() || den.degree() == 0 {
+                // 0 / 0 with nothing left to differentiate: the zero transfer function
+                return if num.is_zero() && !den.is_zero() {
+                    Complex64::new(0.0, 0.0)
+                } else {
+                    Complex64::new(f64::NAN, f64::NAN)
+                };
+            }
+            num = num.derivative();
+            den = den.derivative();
+        }
     }
 
     /// `G(jω)` for every ω (rad/s).
@@ -215,7 +241,8 @@ impl TransferFunction {
     ///
     /// # Errors
     /// [`Error::AlgebraicLoop`] if the closed-loop denominator is the zero polynomial;
-    /// [`Error::NonFinite`] for non-finite coefficients.
+    /// [`Error::NonFinite`] for non-finite coefficients, of the loops given or of the closed
+    /// loop (an overflow).
     pub fn feedback(&self, h: &TransferFunction) -> Result<TransferFunction> {
         self.feedback_with_sign(h, FeedbackSign::Negative)
     }
@@ -243,7 +270,16 @@ impl TransferFunction {
                 what: "1 ∓ G H is identically zero in feedback".into(),
             });
         }
-        Ok(TransferFunction { num, den })
+        let g = TransferFunction { num, den };
+        g.check().map_err(|e| match e {
+            Error::NonFinite { what, index, value } => Error::NonFinite {
+                what: format!("closed-loop {what} of feedback (the coefficients overflow f64)"),
+                index,
+                value,
+            },
+            other => other,
+        })?;
+        Ok(g)
     }
 
     /// `self / other`, with an error for the zero divisor.
@@ -258,14 +294,39 @@ impl TransferFunction {
     }
 
     /// The same transfer function with a monic denominator (leading coefficient 1).
+    ///
+    /// A subnormal leading coefficient is divided by directly (its reciprocal overflows). Where
+    /// the monic form itself overflows f64 (`5e-324 s + 1` is `s + 2e323`), numerator and
+    /// denominator are instead scaled by the power of two that brings the largest coefficient
+    /// to about 1: the same transfer function, with finite coefficients, but not monic. A
+    /// value with non-finite coefficients is returned as it is.
     pub fn normalized(&self) -> TransferFunction {
-        if self.den.is_zero() || !self.den.leading().is_finite() {
+        if self.den.is_zero() || !self.is_finite() {
             return self.clone();
         }
-        let k = 1.0 / self.den.leading();
+        let lead = self.den.leading();
+        let k = 1.0 / lead;
+        let (num, den) = if k.is_finite() {
+            (self.num.scale(k), self.den.scale(k))
+        } else {
+            let div =
+                |p: &Poly| Poly::from_vec_unchecked(p.coeffs().iter().map(|c| c / lead).collect());
+            (div(&self.num), div(&self.den))
+        };
+        if num.is_finite() && den.is_finite() {
+            return TransferFunction { num, den };
+        }
+        let big = self
+            .num
+            .coeffs()
+            .iter()
+            .chain(self.den.coeffs())
+            .fold(0.0f64, |m, c| m.max(c.abs()));
+        let sigma = crate::linalg::balance::power_of_two_below(big);
+        let sign = lead.signum();
         TransferFunction {
-            num: self.num.scale(k),
-            den: self.den.scale(k),
+            num: self.num.scale(sign / sigma),
+            den: self.den.scale(sign / sigma),
         }
     }
 

@@ -539,7 +539,13 @@ fn exercise_ss(s: &StateSpace, other: &StateSpace) {
     match s.dc_gain() {
         Ok(g) => assert_eq!(g.shape(), (s.n_outputs(), s.n_inputs())),
         Err(e) => assert!(
-            matches!(e, Error::NotConverged { .. } | Error::NonFinite { .. }),
+            matches!(
+                e,
+                Error::NotConverged { .. }
+                    | Error::NonFinite { .. }
+                    | Error::NonFiniteEntry { .. }
+                    | Error::Singular { .. }
+            ),
             "{e:?}"
         ),
     }

@@ -236,3 +236,69 @@ fn dc_gain_of_the_motor_entry_by_entry() {
     }
     assert_eq!(g[(2, 0)], f64::INFINITY);
 }
+
+// ------------------------------------------------------------------ poles, overflow, subnormals
+
+/// `TransferFunction::eval` at a pole was NaN + NaN j while `StateSpace::eval` said ∞: both are
+/// infinite now; at a root the numerator shares, the limit.
+#[test]
+fn eval_at_a_pole_is_infinite_in_both_forms() {
+    let g = TransferFunction::new(&[2.0], &[1.0, 3.0, 2.0]).unwrap(); // 2 / ((s + 1)(s + 2))
+    let ss = g.to_state_space().unwrap();
+    for p in [-1.0, -2.0] {
+        let s = Complex64::new(p, 0.0);
+        let (a, b) = (g.eval(s), ss.eval(s)[(0, 0)]);
+        assert!(a.norm().is_infinite(), "{a}");
+        assert!(b.norm().is_infinite(), "{b}");
+        assert!(!a.re.is_nan() && !a.im.is_nan());
+    }
+    // (s + 1) / ((s + 1)(s + 2)) at s = −1: the limit 1 / (s + 2) = 1
+    let h = TransferFunction::new(&[1.0, 1.0], &[1.0, 3.0, 2.0]).unwrap();
+    assert_eq!(h.eval(Complex64::new(-1.0, 0.0)), Complex64::new(1.0, 0.0));
+    // the integrator at 0
+    assert!(
+        TransferFunction::integrator()
+            .eval(Complex64::new(0.0, 0.0))
+            .norm()
+            .is_infinite()
+    );
+    // |D(jω)|² beyond f64 (num-complex's quotient is 0 there): still the quotient
+    let v = TransferFunction::new(&[1e200], &[1.0, 0.0])
+        .unwrap()
+        .eval(Complex64::new(0.0, 1e160));
+    assert!((v - Complex64::new(0.0, -1e40)).norm() < 1e26, "{v}");
+}
+
+/// A closed loop whose coefficients overflow was `Ok` with inf coefficients.
+#[test]
+fn feedback_that_overflows_is_an_error() {
+    let g = TransferFunction::new(&[1e200], &[1.0, 1.0]).unwrap();
+    match g.feedback(&g) {
+        Err(Error::NonFinite { what, .. }) => assert!(what.contains("overflow"), "{what}"),
+        other => panic!("{other:?}"),
+    }
+    let ss = g.to_state_space().unwrap();
+    assert!(
+        ss.feedback(&ss).is_err() || ss.feedback(&ss).unwrap().a().iter().all(|v| v.is_finite())
+    );
+}
+
+/// `normalized()` of a subnormal leading coefficient gave inf coefficients.
+#[test]
+fn normalized_with_a_subnormal_leading_coefficient() {
+    // 5e-324 s + 1e-300: monic form s + 2e23, representable
+    let g = TransferFunction::new(&[1e-310], &[5e-324, 1e-300]).unwrap();
+    let n = g.normalized();
+    assert_eq!(n.den().leading(), 1.0);
+    assert!(n.is_finite(), "{n:?}");
+    assert!(rel(n.den().coeffs()[1], 1e-300 / 5e-324) < 1e-15);
+    // 5e-324 s + 1: the monic form overflows; the same function with finite coefficients
+    let g = TransferFunction::new(&[1.0], &[5e-324, 1.0]).unwrap();
+    let n = g.normalized();
+    assert!(n.is_finite(), "{n:?}");
+    for w in [1e-3, 1.0, 1e3] {
+        let s = Complex64::new(0.0, w);
+        assert!((n.eval(s) - g.eval(s)).norm() < 1e-15, "{w}");
+    }
+    assert!(Poly::new(&[5e-324, 1e-300]).unwrap().monic().is_finite());
+}
