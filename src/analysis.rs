@@ -15,8 +15,13 @@ use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
 /// Natural frequency, damping ratio and time constant of one pole.
+///
+/// Deserialisation (feature `serde`) reads the pole (finite) and recomputes the rest as
+/// [`damp`] does, so the undefined and infinite values (ζ of a pole at 0, τ of a pole on the
+/// imaginary axis — `null` in JSON) come back as they were.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawPoleInfo"))]
 pub struct PoleInfo {
     /// The pole.
     pub pole: Complex64,
@@ -28,6 +33,22 @@ pub struct PoleInfo {
     /// Time constant `τ = −1 / Re p` of a pole (the envelope's for a complex pair); infinite
     /// for poles on the imaginary axis, negative for unstable poles.
     pub time_constant: f64,
+}
+
+/// A [`PoleInfo`] as serialised: only the pole is read.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawPoleInfo {
+    pole: Complex64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawPoleInfo> for PoleInfo {
+    type Error = Error;
+    fn try_from(r: RawPoleInfo) -> Result<PoleInfo> {
+        crate::error::check_finite("pole", &[r.pole.re, r.pole.im])?;
+        Ok(damp(&[r.pole])[0])
+    }
 }
 
 /// `ω_n`, `ζ` and `τ` of every pole, in the order given.

@@ -67,7 +67,7 @@
 #![forbid(unsafe_code)]
 
 // in the order the files build on each other (no file imports one above it):
-// error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis <- sim
+// error <- limits <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis <- sim
 //       <- linearize, delay, connect, sfg <- models, units
 pub mod analysis;
 pub mod connect;
@@ -75,6 +75,7 @@ mod conversions;
 pub mod delay;
 pub mod error;
 mod interconnect;
+pub mod limits;
 mod linalg;
 pub mod linearize;
 mod lti;

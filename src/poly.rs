@@ -27,11 +27,30 @@ use crate::linalg::tolerance::REAL_ROOT;
 /// assert_eq!(p.eval(1.0), 1.0 + 361.2 + 4500.0);
 /// # Ok::<(), dynsys::Error>(())
 /// ```
+///
+/// Deserialisation (feature `serde`) goes through [`Poly::new`] (finite coefficients, leading
+/// zeros trimmed, `[]` the zero polynomial).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawPoly"))]
 pub struct Poly {
     /// Highest power first; never empty; first entry non-zero unless the polynomial is zero.
     coeffs: Vec<f64>,
+}
+
+/// A [`Poly`] as serialised, validated by [`Poly::new`] on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawPoly {
+    coeffs: Vec<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawPoly> for Poly {
+    type Error = Error;
+    fn try_from(r: RawPoly) -> Result<Poly> {
+        Poly::new(&r.coeffs)
+    }
 }
 
 impl Poly {

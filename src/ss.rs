@@ -35,8 +35,13 @@ use crate::lti::FeedbackSign;
 /// assert!(theta_ea.approx_eq(&want, 1e-12));
 /// # Ok::<(), dynsys::Error>(())
 /// ```
+///
+/// Deserialisation (feature `serde`) goes through [`StateSpace::new`]: each matrix's declared
+/// shape is checked against its data before it is built, then the shapes against each other
+/// and the entries for finiteness.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawStateSpace"))]
 pub struct StateSpace {
     a: DMatrix<f64>,
     b: DMatrix<f64>,
@@ -348,6 +353,29 @@ impl StateSpace {
         let b = self.b.select_columns(inputs);
         let d = self.d.select_columns(inputs);
         StateSpace::new(self.a.clone(), b, self.c.clone(), d)
+    }
+}
+
+/// A [`StateSpace`] as serialised, validated by [`StateSpace::new`] on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawStateSpace {
+    a: crate::linalg::shape::RawMatrix,
+    b: crate::linalg::shape::RawMatrix,
+    c: crate::linalg::shape::RawMatrix,
+    d: crate::linalg::shape::RawMatrix,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawStateSpace> for StateSpace {
+    type Error = Error;
+    fn try_from(r: RawStateSpace) -> Result<StateSpace> {
+        StateSpace::new(
+            r.a.into_matrix("matrix A")?,
+            r.b.into_matrix("matrix B")?,
+            r.c.into_matrix("matrix C")?,
+            r.d.into_matrix("matrix D")?,
+        )
     }
 }
 

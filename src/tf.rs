@@ -34,11 +34,31 @@ use crate::poly::{Poly, forward_ops};
 /// coefficients (as `1.0 / 0.0` gives `inf` for `f64`); every method that computes from the
 /// coefficients then returns [`Error::NonFinite`]. [`checked_div`](Self::checked_div) returns
 /// the error at once.
+///
+/// Deserialisation (feature `serde`) goes through [`TransferFunction::from_polys`] (finite
+/// coefficients, a non-zero denominator).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawTransferFunction"))]
 pub struct TransferFunction {
     num: Poly,
     den: Poly,
+}
+
+/// A [`TransferFunction`] as serialised, validated by [`TransferFunction::from_polys`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawTransferFunction {
+    num: Poly,
+    den: Poly,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawTransferFunction> for TransferFunction {
+    type Error = Error;
+    fn try_from(r: RawTransferFunction) -> Result<TransferFunction> {
+        TransferFunction::from_polys(r.num, r.den)
+    }
 }
 
 impl TransferFunction {

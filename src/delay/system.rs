@@ -543,4 +543,10 @@ impl RunRk4 for DelayedSystem {
         let parts = (&sys.core, sys.n_inputs, sys.n_outputs, &sys.delays[..]);
         crate::sim::delayed::run(parts, start.input, start.x0, start.grid, sink)
     }
+    fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {
+        // every delay replaced by 1 (Padé of order 0): the same dc gain; its poles are not
+        // the delayed loop's
+        let free = self.pade(0).ok()?;
+        Some((free.select_inputs(&[input]).ok()?, false))
+    }
 }

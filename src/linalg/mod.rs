@@ -16,6 +16,7 @@
 //! | `roots` | polynomial roots: closed forms, companion eigenvalues, double-double Aberth |
 //! | `wide` | roots over wide coefficient ranges: variable scaling, backward error, f64 Aberth |
 //! | `phase` | continuous phase: unwrapping samples, phase from factors |
+//! | `shape` | matrices read from data: the declared shape checked before building |
 
 pub(crate) mod balance;
 pub(crate) mod blocks;
@@ -27,5 +28,6 @@ pub(crate) mod eigen;
 pub(crate) mod hyman;
 pub(crate) mod phase;
 pub(crate) mod roots;
+pub(crate) mod shape;
 pub(crate) mod tolerance;
 pub(crate) mod wide;

@@ -26,8 +26,9 @@
 //! are stored at the nodes and mid-step points and interpolated by the parabola through the
 //! three of a step. Before `t = 0`: `x = x0`, `u = 0`, `w = 0`.
 //!
-//! **Memory.** The history of the whole run is kept (n + 2q values a node, 2n derivatives a
-//! step), allocated before the loop.
+//! **Memory.** The history of the whole run is kept (n + 4q values a node, 2n derivatives and q
+//! mid-step values a step), checked against
+//! [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) and allocated before the loop.
 
 use super::driver::{Stepper, drive};
 use super::grid::Grid;
@@ -35,15 +36,20 @@ use super::input::Input;
 use super::lti::{self, LtiStepper, WithStepper};
 use super::plumbing::Sink;
 use crate::error::{Error, Result};
+use crate::limits::try_vec;
 use crate::linalg::tolerance::DELAY_STEP_ROUNDING;
 use crate::ss::StateSpace;
+
+/// What the history's allocations are called in an error.
+const HISTORY: &str = "history of the delayed run";
 
 /// Largest integer refinement `r` of the run's step tried to make every delay a whole number
 /// of steps.
 const MAX_REFINEMENT: usize = 64;
 
-/// Largest number of inner steps of a delayed run (the history is kept whole).
-pub const MAX_INNER_STEPS: f64 = 1e8;
+/// Largest number of inner steps of a delayed run (the history is kept whole):
+/// [`crate::limits::MAX_INNER_STEPS`].
+const MAX_INNER_STEPS: f64 = crate::limits::MAX_INNER_STEPS as f64;
 
 /// How a delay maps onto the inner grid.
 #[derive(Debug, Clone, Copy)]
@@ -234,6 +240,16 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
         inner_grid(grid, delays)?
     };
     let h = if inner.n_steps == 0 { 1.0 } else { inner.dt() };
+    // the history the method of steps keeps: states, their derivatives at both ends of every
+    // step, the delay channels' values at nodes, ends and mid-steps
+    let (n, nodes) = (core.n_states(), inner.n_steps as f64 + 1.0);
+    crate::limits::check_storage(
+        &format!(
+            "history of the delayed run ({} inner steps of {n} states and {q} delays)",
+            inner.n_steps
+        ),
+        (3 * n + 5 * q) as f64 * nodes,
+    )?;
     let job = Job {
         core,
         m,
@@ -304,14 +320,14 @@ impl<I: Input + ?Sized, S: Sink> WithStepper for Job<'_, I, S> {
             core: core_stepper,
             ua,
             us: [vec![0.0; m], vec![0.0; m], vec![0.0; m]],
-            xs: vec![0.0; n * (ns + 1)],
-            dx0: vec![0.0; n * ns.max(1)],
-            dx1: vec![0.0; n * ns.max(1)],
-            zn: vec![0.0; q * (ns + 1)],
-            ze: vec![0.0; q * (ns + 1)],
-            wn: vec![0.0; q * (ns + 1)],
-            we: vec![0.0; q * (ns + 1)],
-            wm: vec![0.0; q * ns.max(1)],
+            xs: try_vec(HISTORY, n * (ns + 1), 0.0)?,
+            dx0: try_vec(HISTORY, n * ns.max(1), 0.0)?,
+            dx1: try_vec(HISTORY, n * ns.max(1), 0.0)?,
+            zn: try_vec(HISTORY, q * (ns + 1), 0.0)?,
+            ze: try_vec(HISTORY, q * (ns + 1), 0.0)?,
+            wn: try_vec(HISTORY, q * (ns + 1), 0.0)?,
+            we: try_vec(HISTORY, q * (ns + 1), 0.0)?,
+            wm: try_vec(HISTORY, q * ns.max(1), 0.0)?,
             wstage: [vec![0.0; q], vec![0.0; q], vec![0.0; q]],
             yz: vec![0.0; p + q],
             xh: vec![0.0; n],

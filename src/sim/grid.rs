@@ -6,12 +6,61 @@
 //! `t_end`.
 
 use crate::error::{Error, Result};
+use crate::limits::MAX_STEPS;
 use crate::linalg::tolerance::GRID_STEP_ROUNDING;
+
+/// A [`Grid`] as serialised, checked on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawGrid {
+    t0: f64,
+    t_end: f64,
+    n_steps: usize,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawGrid> for Grid {
+    type Error = Error;
+    fn try_from(r: RawGrid) -> Result<Grid> {
+        for (name, v) in [("start time t0", r.t0), ("end time t_end", r.t_end)] {
+            crate::error::check_finite(name, &[v])?;
+        }
+        if r.t_end < r.t0 {
+            return Err(Error::InvalidParameter {
+                name: "end time t_end".into(),
+                value: r.t_end,
+                reason: "must not be before the start time".into(),
+            });
+        }
+        crate::error::check_limit("steps of the grid", r.n_steps as f64, MAX_STEPS as f64)?;
+        if (r.n_steps == 0) != (r.t_end == r.t0) {
+            return Err(Error::Invalid {
+                what: format!(
+                    "a grid of {} steps from {} to {}: a non-empty span needs steps, an empty \
+                     one none",
+                    r.n_steps,
+                    crate::error::num(r.t0),
+                    crate::error::num(r.t_end)
+                ),
+            });
+        }
+        Ok(Grid {
+            t0: r.t0,
+            t_end: r.t_end,
+            n_steps: r.n_steps,
+        })
+    }
+}
 
 /// The time grid of a run: `n_steps` steps of `dt` from `t0`, `t_k = t0 + k·dt`,
 /// `dt = (t_end − t0) / n_steps`, the last sample exactly `t_end`.
+///
+/// Deserialisation (feature `serde`) checks what [`Grid::new`] guarantees: finite times,
+/// `t_end >= t0`, at least one step over a non-empty span (none over an empty one), at most
+/// [`MAX_STEPS`] steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawGrid"))]
 pub struct Grid {
     /// Start time.
     pub t0: f64,
@@ -27,9 +76,12 @@ impl Grid {
     /// integer: `h = 0.1` over 1.1 s takes 11 steps, although `1.1 / 0.1` rounds to
     /// 11.000000000000002; the step taken then exceeds `h` by at most that fraction.
     ///
+    /// A step larger than the span gives one step of the span (never zero steps).
+    ///
     /// # Errors
-    /// [`Error::InvalidParameter`] if a time is not finite or `t_end < t0`, if `h` is not
-    /// positive and finite, or if the run would need more than `usize::MAX / 2` steps.
+    /// [`Error::InvalidParameter`] if a time is not finite or `t_end < t0`, or if `h` is not
+    /// positive and finite; [`Error::TooLarge`] if the run would need more than [`MAX_STEPS`]
+    /// steps (checked before any work: `step(&g, 1e12)` with `h = 1e-3` is refused at once).
     ///
     /// ```
     /// use dynsys::sim::Grid;
@@ -53,23 +105,32 @@ impl Grid {
             return Err(Error::InvalidParameter {
                 name: "end time t_end".into(),
                 value: t_end,
-                reason: format!("must not be before the start time {t0}"),
+                reason: format!(
+                    "must not be before the start time {}",
+                    crate::error::num(t0)
+                ),
             });
         }
-        let q = (t_end - t0) / h;
+        let span = t_end - t0;
+        let q = span / h;
         let r = q.round();
         let steps = if (q - r).abs() <= GRID_STEP_ROUNDING * r.max(1.0) {
             r
         } else {
             q.ceil()
         };
-        if steps.partial_cmp(&((usize::MAX / 2) as f64)) != Some(std::cmp::Ordering::Less) {
-            return Err(Error::InvalidParameter {
-                name: "end time t_end".into(),
-                value: t_end,
-                reason: format!("needs {steps} steps of h = {h}"),
-            });
-        }
+        // a span shorter than the step is one step, not none
+        let steps = if span > 0.0 { steps.max(1.0) } else { 0.0 };
+        crate::error::check_limit(
+            &format!(
+                "steps of the run from t = {} to t_end = {} with h = {}",
+                crate::error::num(t0),
+                crate::error::num(t_end),
+                crate::error::num(h)
+            ),
+            steps,
+            MAX_STEPS as f64,
+        )?;
         Ok(Grid {
             t0,
             t_end,

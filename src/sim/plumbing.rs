@@ -8,6 +8,7 @@
 use super::grid::Grid;
 use super::input::Input;
 use crate::error::Result;
+use crate::ss::StateSpace;
 
 /// Receives the recorded samples of a run (a response being filled, or a closure).
 pub trait Sink {
@@ -74,4 +75,10 @@ pub trait RunRk4 {
     fn dims(&self) -> Dims;
     /// Runs with RK4 from `start` into `sink`.
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()>;
+    /// The LTI model whose dc gain is the steady state of a step on `input`, and whether its
+    /// poles are the system's (`None` for nonlinear models: no dc gain).
+    fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {
+        let _ = input;
+        None
+    }
 }

@@ -131,7 +131,16 @@ impl plumbing::Destination for Reuse<'_> {
     type Output = ();
     fn receive<R: Runner>(self, every: usize, shape: Shape, runner: R) -> Result<()> {
         let ns = shape.grid.n_recorded(every);
-        let mut rec = self.0.recorder(shape.n_states, shape.n_outputs, ns, every);
+        crate::limits::check_storage(
+            &format!(
+                "values the run would store ({} samples of t, {} states and {} outputs)",
+                ns, shape.n_states, shape.n_outputs
+            ),
+            ns as f64 * (1 + shape.n_states + shape.n_outputs) as f64,
+        )?;
+        let mut rec = self
+            .0
+            .recorder(shape.n_states, shape.n_outputs, ns, every)?;
         runner.run(&mut rec)
     }
 }

@@ -5,6 +5,7 @@ use std::io::Write;
 use super::plumbing::Sink;
 use super::step_info::{StepInfo, StepInfoOptions};
 use crate::error::{Error, Result};
+use crate::ss::StateSpace;
 
 /// The result of a run: times, states and outputs on the grid (or every k-th sample of it,
 /// see [`Record::every`](super::Record::every)), each signal a contiguous slice.
@@ -22,8 +23,20 @@ use crate::error::{Error, Result};
 /// assert_eq!(r.state(0).len(), 101);
 /// # Ok::<(), dynsys::Error>(())
 /// ```
-#[derive(Debug, Clone, PartialEq, Default)]
+///
+/// A step response of an LTI or delay model ([`Rk4::step_response`](super::Rk4::step_response))
+/// remembers the model it came from, so that [`step_info`](Self::step_info) takes the model's
+/// dc gain as the steady state (as python-control's and MATLAB's `stepinfo(sys)` do), not the
+/// last sample.
+///
+/// Two responses are equal (`==`) when their samples are: the model a step response
+/// remembers is where the samples came from, not part of them.
+///
+/// Deserialisation (feature `serde`) checks the lengths against the declared sizes (without
+/// overflow), that every value is finite and that the times increase.
+#[derive(Debug, Clone, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawResponse"))]
 pub struct Response {
     pub(crate) t: Vec<f64>,
     /// signal-major: state i occupies `x[i * n_samples .. (i + 1) * n_samples]`
@@ -32,6 +45,104 @@ pub struct Response {
     n_states: usize,
     n_outputs: usize,
     n_samples: usize,
+    /// the model whose step response this is, if it is one
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub(crate) step_of: Option<Box<StepOf>>,
+}
+
+impl PartialEq for Response {
+    fn eq(&self, other: &Response) -> bool {
+        (self.n_states, self.n_outputs, self.n_samples)
+            == (other.n_states, other.n_outputs, other.n_samples)
+            && self.t == other.t
+            && self.x == other.x
+            && self.y == other.y
+    }
+}
+
+/// The model a step response came from: its stepped input alone, the step's height, and
+/// whether its poles decide if there is a steady state.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub(crate) struct StepOf {
+    /// The model from the stepped input to the outputs (the delay-free form of a delay model:
+    /// the same dc gain).
+    pub(crate) model: StateSpace,
+    /// The height of the step.
+    pub(crate) amplitude: f64,
+    /// True when the model's poles are the response's (not for a delay model's delay-free
+    /// form): a pole off the origin with `Re p >= 0` then means there is no steady state.
+    pub(crate) check_poles: bool,
+}
+
+/// A [`Response`] as serialised, checked on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawResponse {
+    t: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    n_states: usize,
+    n_outputs: usize,
+    n_samples: usize,
+    #[serde(default)]
+    step_of: Option<Box<StepOf>>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawResponse> for Response {
+    type Error = Error;
+    fn try_from(r: RawResponse) -> Result<Response> {
+        let ns = r.n_samples;
+        crate::error::check_length("sample times of a response", r.t.len(), ns)?;
+        for (what, v, k) in [("states", &r.x, r.n_states), ("outputs", &r.y, r.n_outputs)] {
+            let want = k.checked_mul(ns).ok_or_else(|| Error::TooLarge {
+                what: format!("{what} of a response ({k} signals of {ns} samples)"),
+                requested: k as f64 * ns as f64,
+                limit: usize::MAX as f64,
+            })?;
+            crate::error::check_length(
+                &format!("{what} of a response (signals × samples)"),
+                v.len(),
+                want,
+            )?;
+            crate::error::check_finite(&format!("{what} of a response"), v)?;
+        }
+        crate::error::check_finite("sample times of a response", &r.t)?;
+        if let Some(k) = r.t.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(Error::Invalid {
+                what: format!(
+                    "sample times of a response must increase: t[{k}] = {} is followed by {}",
+                    crate::error::num(r.t[k]),
+                    crate::error::num(r.t[k + 1])
+                ),
+            });
+        }
+        if let Some(s) = &r.step_of {
+            crate::error::check_length("inputs of a step response's model", s.model.n_inputs(), 1)?;
+            crate::error::check_length(
+                "outputs of a step response's model",
+                s.model.n_outputs(),
+                r.n_outputs,
+            )?;
+            if !s.amplitude.is_finite() {
+                return Err(Error::InvalidParameter {
+                    name: "step amplitude".into(),
+                    value: s.amplitude,
+                    reason: "must be finite".into(),
+                });
+            }
+        }
+        Ok(Response {
+            t: r.t,
+            x: r.x,
+            y: r.y,
+            n_states: r.n_states,
+            n_outputs: r.n_outputs,
+            n_samples: ns,
+            step_of: r.step_of,
+        })
+    }
 }
 
 /// Writes samples into a [`Response`] sized beforehand. Holds the buffers as slices (not the
@@ -66,24 +177,48 @@ impl Sink for Recorder<'_> {
     }
 }
 
+/// `v` resized to `len` (keeping its allocation when it has room), the growth tried first.
+fn try_resize(what: &str, v: &mut Vec<f64>, len: usize) -> Result<()> {
+    if len > v.len() {
+        v.try_reserve_exact(len - v.len())
+            .map_err(|_| Error::TooLarge {
+                what: format!("{what} of the response (the allocation failed: not enough memory)"),
+                requested: len as f64,
+                limit: crate::limits::MAX_STORED_VALUES as f64,
+            })?;
+    }
+    v.resize(len, 0.0);
+    Ok(())
+}
+
 impl Response {
     /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations)
-    /// and returns a recorder writing into it.
-    pub(crate) fn recorder(&mut self, n: usize, p: usize, ns: usize, every: usize) -> Recorder<'_> {
+    /// and returns a recorder writing into it. The sizes were checked against
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) by the caller; an allocation
+    /// the machine cannot provide is an error.
+    pub(crate) fn recorder(
+        &mut self,
+        n: usize,
+        p: usize,
+        ns: usize,
+        every: usize,
+    ) -> Result<Recorder<'_>> {
         self.n_states = n;
         self.n_outputs = p;
+        self.n_samples = 0;
+        self.step_of = None;
+        try_resize("times", &mut self.t, ns)?;
+        try_resize("states", &mut self.x, n * ns)?;
+        try_resize("outputs", &mut self.y, p * ns)?;
         self.n_samples = ns;
-        self.t.resize(ns, 0.0);
-        self.x.resize(n * ns, 0.0);
-        self.y.resize(p * ns, 0.0);
-        Recorder {
+        Ok(Recorder {
             t: &mut self.t,
             x: &mut self.x,
             y: &mut self.y,
             ns,
             j: 0,
             every,
-        }
+        })
     }
 
     /// Sample times.
@@ -117,11 +252,21 @@ impl Response {
         &self.y[i * self.n_samples..(i + 1) * self.n_samples]
     }
 
-    /// Step-response figures of output 0 with the default options (rise time 10–90 %,
-    /// settling band 2 %), the steady-state value taken as the last sample. See [`StepInfo`].
+    /// Step-response figures of the response's one output with the default options (rise time
+    /// 10–90 %, settling band 2 %). See [`StepInfo`].
+    ///
+    /// The steady state is the model's dc gain times the step when the response is a step
+    /// response of an LTI or delay model ([`Rk4::step_response`](super::Rk4::step_response)),
+    /// as python-control's and MATLAB's `stepinfo(sys)` take it — not the last sample, which
+    /// a run short of the settling misjudges (1/(s+1)³ to t = 10 s reports 0.9972). For any
+    /// other response (a nonlinear model, a forced response, a response read from data) it is
+    /// the last sample: figures of a bare signal.
     ///
     /// # Errors
-    /// As [`StepInfo::from_signal`]; [`Error::IndexOutOfRange`] for a response without outputs.
+    /// [`Error::Invalid`] unless the response has exactly one output (a MIMO response never
+    /// silently gives output 0's figures: name the output with
+    /// [`step_info_of`](Self::step_info_of)); otherwise as
+    /// [`step_info_with`](Self::step_info_with).
     ///
     /// ```
     /// use dynsys::prelude::*;
@@ -131,32 +276,90 @@ impl Response {
     /// let want = 100.0 * (-std::f64::consts::PI * 0.5 / 0.75f64.sqrt()).exp();
     /// assert!((info.overshoot - want).abs() < 1e-3);
     /// assert!((info.peak_time - std::f64::consts::PI / 0.75f64.sqrt()).abs() < 1e-3);
+    /// assert_eq!(info.steady_state, 1.0); // the dc gain
     /// # Ok::<(), dynsys::Error>(())
     /// ```
     pub fn step_info(&self) -> Result<StepInfo> {
+        if self.n_outputs != 1 {
+            return Err(Error::Invalid {
+                what: format!(
+                    "step_info of a response with {} outputs: say which one with \
+                     step_info_of(output) (or step_info_with)",
+                    self.n_outputs
+                ),
+            });
+        }
         self.step_info_with(0, None, &StepInfoOptions::default())
     }
 
-    /// Step-response figures of output `output`, with steady-state value `y_final` (the last
-    /// sample if `None`; pass the dc gain times the step to match python-control's
-    /// `step_info(sys)`) and the given options.
+    /// Step-response figures of output `output` with the default options; the steady state as
+    /// [`step_info`](Self::step_info) takes it.
     ///
     /// # Errors
-    /// [`Error::IndexOutOfRange`] for a bad output index; otherwise as
-    /// [`StepInfo::from_signal`].
+    /// As [`step_info_with`](Self::step_info_with).
+    pub fn step_info_of(&self, output: usize) -> Result<StepInfo> {
+        self.step_info_with(output, None, &StepInfoOptions::default())
+    }
+
+    /// The steady state of output `output` under the step, when the response is a step
+    /// response of an LTI or delay model: its dc gain times the step. `None` for a bare
+    /// signal.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] when the model has no steady state: a pole off the origin with
+    /// `Re p >= 0` (it grows or oscillates for ever), or an output that integrates the step
+    /// (a dc gain of ±∞); as [`StateSpace::dc_gain`] otherwise.
+    pub fn steady_state(&self, output: usize) -> Result<Option<f64>> {
+        crate::error::check_index("output", output, self.n_outputs)?;
+        let Some(s) = &self.step_of else {
+            return Ok(None);
+        };
+        if s.check_poles
+            && let Some(p) = s
+                .model
+                .poles()?
+                .into_iter()
+                .find(|p| p.re >= 0.0 && (p.re != 0.0 || p.im != 0.0))
+        {
+            return Err(Error::Invalid {
+                what: format!(
+                    "the model has no steady state: its pole {} does not decay; pass the \
+                     value the figures are to refer to to step_info_with",
+                    crate::error::complex(p)
+                ),
+            });
+        }
+        let g = s.model.dc_gain()?[(output, 0)] * s.amplitude;
+        if !g.is_finite() {
+            return Err(Error::Invalid {
+                what: format!(
+                    "output {output} has no steady state: it integrates the step (dc gain {})",
+                    crate::error::num(g)
+                ),
+            });
+        }
+        Ok(Some(g))
+    }
+
+    /// Step-response figures of output `output`, with steady-state value `y_final` (if
+    /// `None`: the model's dc gain times the step for a step response of an LTI or delay
+    /// model, see [`steady_state`](Self::steady_state); the last sample otherwise) and the
+    /// given options.
+    ///
+    /// # Errors
+    /// [`Error::IndexOutOfRange`] for a bad output index; as
+    /// [`steady_state`](Self::steady_state); otherwise as [`StepInfo::from_signal`].
     pub fn step_info_with(
         &self,
         output: usize,
         y_final: Option<f64>,
         options: &StepInfoOptions,
     ) -> Result<StepInfo> {
-        if output >= self.n_outputs {
-            return Err(Error::IndexOutOfRange {
-                what: "output".into(),
-                index: output,
-                len: self.n_outputs,
-            });
-        }
+        crate::error::check_index("output", output, self.n_outputs)?;
+        let y_final = match y_final {
+            Some(v) => Some(v),
+            None => self.steady_state(output)?,
+        };
         StepInfo::from_signal(self.times(), self.output(output), y_final, options)
     }
 

@@ -6,7 +6,7 @@ use super::kernel::{Stages, apply, stages};
 use super::nonlinear::{Dynamics, Rk4Work, Scalar};
 use super::plumbing::{Dims, Runner, Shape, Sink, Start};
 use super::record::{Destination, Record};
-use super::response::Response;
+use super::response::{Response, StepOf};
 use super::system::Simulate;
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
@@ -152,7 +152,8 @@ impl Rk4 {
     }
 
     /// Unit-step response on input `input` from rest (python-control's `step_response` for
-    /// one input).
+    /// one input). For an LTI or delay model the response remembers the model, so that
+    /// [`Response::step_info`] takes its dc gain as the steady state.
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for a bad input index; otherwise as [`run`](Self::run).
@@ -169,7 +170,15 @@ impl Rk4 {
             index: input,
             n: m,
         };
-        self.forced_response(system, &u, &vec![0.0; system.dims().n], t_end)
+        let mut r = self.forced_response(system, &u, &vec![0.0; system.dims().n], t_end)?;
+        r.step_of = system.step_source(input).map(|(model, check_poles)| {
+            Box::new(StepOf {
+                model,
+                amplitude: 1.0,
+                check_poles,
+            })
+        });
+        Ok(r)
     }
 
     /// Free response from the initial state `x0` (python-control's `initial_response`).

@@ -15,13 +15,67 @@
 use crate::error::{Error, Result};
 
 /// Options of [`StepInfo`]: the rise-time limits and the settling band.
+///
+/// Deserialisation (feature `serde`) goes through [`validate`](Self::validate).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawStepInfoOptions"))]
 pub struct StepInfoOptions {
     /// Rise time from `rise_limits.0 · y_ss` to `rise_limits.1 · y_ss`; default (0.1, 0.9).
     pub rise_limits: (f64, f64),
     /// Settled once `|y / y_ss − 1|` stays below this; default 0.02 (2 %).
     pub settling_threshold: f64,
+}
+
+/// [`StepInfoOptions`] as serialised, validated on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawStepInfoOptions {
+    rise_limits: (f64, f64),
+    settling_threshold: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawStepInfoOptions> for StepInfoOptions {
+    type Error = Error;
+    fn try_from(r: RawStepInfoOptions) -> Result<StepInfoOptions> {
+        let o = StepInfoOptions {
+            rise_limits: r.rise_limits,
+            settling_threshold: r.settling_threshold,
+        };
+        o.validate()?;
+        Ok(o)
+    }
+}
+
+impl StepInfoOptions {
+    /// Checks the options: rise limits `0 <= lo < hi <= 1`, a threshold in (0, 1).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the option.
+    pub fn validate(&self) -> Result<()> {
+        let (lo, hi) = self.rise_limits;
+        if !((0.0..1.0).contains(&lo) && hi > lo && hi <= 1.0) {
+            return Err(Error::InvalidParameter {
+                name: "rise_limits".into(),
+                value: if (0.0..1.0).contains(&lo) { hi } else { lo },
+                reason: format!(
+                    "need 0 <= lo < hi <= 1, got ({}, {})",
+                    crate::error::num(lo),
+                    crate::error::num(hi)
+                ),
+            });
+        }
+        let thr = self.settling_threshold;
+        if !(thr > 0.0 && thr < 1.0) {
+            return Err(Error::InvalidParameter {
+                name: "settling_threshold".into(),
+                value: thr,
+                reason: "must be in (0, 1)".into(),
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Default for StepInfoOptions {
@@ -36,19 +90,26 @@ impl Default for StepInfoOptions {
 /// Step-response figures of one signal (python-control's `step_info`, interpolated between
 /// samples: see the [module docs](self)). Let `y_ss` be the steady-state value and
 /// `s = sign(y_ss)`.
+///
+/// With feature `serde`, a NaN figure (a level never reached) is written as JSON's `null` and
+/// read back as NaN.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StepInfo {
     /// Time from the first crossing of `lo · y_ss` to the first crossing of `hi · y_ss`
     /// (crossing: `s (y − level) >= 0`); NaN if a level is never reached.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "f64_or_nan"))]
     pub rise_time: f64,
     /// Time after which `|y / y_ss − 1|` stays below the threshold (measured from t = 0, as
     /// python-control does, i.e. absolute time); the first time if always inside; NaN if the
     /// last sample is still outside.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "f64_or_nan"))]
     pub settling_time: f64,
     /// Minimum of `y` from the upper rise crossing on (and of `y_ss`); sample-based.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "f64_or_nan"))]
     pub settling_min: f64,
     /// Maximum of `y` from the upper rise crossing on (and of `y_ss`); sample-based.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "f64_or_nan"))]
     pub settling_max: f64,
     /// `100 (|max s y| − |y_ss|) / |y_ss|` if positive, else 0 (percent).
     pub overshoot: f64,
@@ -61,6 +122,13 @@ pub struct StepInfo {
     pub peak_time: f64,
     /// `y_ss`.
     pub steady_state: f64,
+}
+
+/// A figure that may be NaN: JSON writes NaN as `null`, read back as NaN.
+#[cfg(feature = "serde")]
+fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Index of the first sample with `s (y − level) >= 0`, and the interpolated crossing time.
@@ -114,7 +182,8 @@ impl StepInfo {
     ///
     /// # Errors
     /// [`Error::LengthMismatch`] if `t` and `y` differ in length; [`Error::Empty`] for no
-    /// samples; [`Error::NonFinite`] for a non-finite sample or time;
+    /// samples; [`Error::NonFinite`] for a non-finite sample or time; [`Error::Invalid`] for
+    /// times that do not increase strictly;
     /// [`Error::InvalidParameter`] for a zero or non-finite steady-state value, rise limits not
     /// in `0 <= lo < hi <= 1`, or a threshold not in (0, 1).
     ///
@@ -149,22 +218,19 @@ impl StepInfo {
         }
         crate::error::check_finite("times for step_info", t)?;
         crate::error::check_finite("signal for step_info", y)?;
+        if let Some(k) = t.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(Error::Invalid {
+                what: format!(
+                    "times for step_info must increase: t[{k}] = {} is followed by t[{}] = {}",
+                    crate::error::num(t[k]),
+                    k + 1,
+                    crate::error::num(t[k + 1])
+                ),
+            });
+        }
+        options.validate()?;
         let (lo, hi) = options.rise_limits;
-        if !((0.0..1.0).contains(&lo) && hi > lo && hi <= 1.0) {
-            return Err(Error::InvalidParameter {
-                name: "rise_limits".into(),
-                value: if (0.0..1.0).contains(&lo) { hi } else { lo },
-                reason: format!("need 0 <= lo < hi <= 1, got ({lo}, {hi})"),
-            });
-        }
         let thr = options.settling_threshold;
-        if !(thr > 0.0 && thr < 1.0) {
-            return Err(Error::InvalidParameter {
-                name: "settling_threshold".into(),
-                value: thr,
-                reason: "must be in (0, 1)".into(),
-            });
-        }
         let yss = y_final.unwrap_or(y[y.len() - 1]);
         if !yss.is_finite() || yss == 0.0 {
             return Err(Error::InvalidParameter {

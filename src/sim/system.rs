@@ -25,6 +25,9 @@ impl RunRk4 for StateSpace {
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()> {
         lti::run(self, start.input, start.x0, start.grid, sink)
     }
+    fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {
+        Some((self.select_inputs(&[input]).ok()?, true))
+    }
 }
 
 impl<D: Dynamics + ?Sized> RunRk4 for D {

@@ -93,7 +93,11 @@ fn step_info_matches_python_control_within_one_step() {
         )
         .unwrap();
         let r = sim.step_response(&ss, 0, t_end).unwrap();
-        let info = r.step_info().unwrap();
+        // python-control's step_info(y, T) of the bare signal (tests/data/gen_sim.py): the
+        // last sample is the steady state, as StepInfo::from_signal without y_final takes it
+        let info =
+            dynsys::sim::StepInfo::from_signal(r.times(), r.output(0), None, &Default::default())
+                .unwrap();
         let pc = &sys["step_info"];
         let get = |k: &str| pc[k].as_f64().unwrap();
         let y = r.output(0);
