@@ -173,16 +173,26 @@ pub enum Error {
     },
 }
 
-/// A number as a person reads it in a message: Rust's shortest round-trip form between `1e-4`
+/// A number as a person reads it in a message: Rust's shortest round-trip form between `1e-3`
 /// and `1e7` (and for 0), scientific notation outside (`1e-300`, not 300 digits; `1.8e19`, not
 /// `18446744073709552000`); `NaN`, `inf`, `-inf` as such.
 pub(crate) fn num(x: f64) -> String {
     let a = x.abs();
-    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&a) {
+    if x == 0.0 || !x.is_finite() || (1e-3..1e7).contains(&a) {
         format!("{x}")
     } else {
         format!("{x:e}")
     }
+}
+
+/// A derived figure (an advice, a growth factor) to four significant digits, in the form of
+/// [`num`].
+pub(crate) fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return num(x);
+    }
+    let rounded: f64 = format!("{x:.3e}").parse().unwrap_or(x);
+    num(rounded)
 }
 
 /// A count (steps, samples, an order) given as a float: the integer when it is one and below
@@ -293,13 +303,13 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "RK4 step h = {} s is unstable for the mode {} of the model (stable or \
-                 marginal in the model, but growing by {} per step); the largest stable step \
-                 is {} s: take a smaller step, or the exact zero-order-hold stepper `Zoh` \
-                 (exact for LTI models at any step)",
+                 marginal in the model, but growing by a factor {} per step); the largest \
+                 stable step is {} s: take a smaller step, or the exact zero-order-hold \
+                 stepper `Zoh` (exact for LTI models at any step)",
                 num(*step),
                 complex(*mode),
-                num(*growth),
-                num(*largest_stable_step)
+                short(*growth),
+                short(*largest_stable_step)
             ),
             Error::TooLarge {
                 what,
@@ -482,6 +492,8 @@ mod tests {
         assert_eq!(num(1e-300), "1e-300");
         assert_eq!(num(-2.5e-7), "-2.5e-7");
         assert_eq!(num(0.001), "0.001");
+        assert_eq!(short(0.0002785293563405944), "2.785e-4");
+        assert_eq!(short(291.0000001), "291");
         assert_eq!(num(4500.0), "4500");
         assert_eq!(num(1e7), "1e7");
         assert_eq!(num(usize::MAX as f64), "1.8446744073709552e19");

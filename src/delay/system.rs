@@ -27,6 +27,7 @@ use crate::interconnect::{Wiring, append, close};
 use crate::lti::FeedbackSign;
 use crate::sim::Input;
 use crate::sim::plumbing::{Dims, RunRk4, Sink, Start};
+use crate::sim::stability::ModesMatrix;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
@@ -542,6 +543,16 @@ impl RunRk4 for DelayedSystem {
         let sys = self.without_zero_delays()?;
         let parts = (&sys.core, sys.n_inputs, sys.n_outputs, &sys.delays[..]);
         crate::sim::delayed::run(parts, start.input, start.x0, start.grid, sink)
+    }
+    fn modes_matrix<I: Input + ?Sized>(&self, _x0: &[f64], _input: &I) -> ModesMatrix<'_> {
+        // the core the run steps (zero delays closed into it), the delays as its inputs
+        Some(std::borrow::Cow::Owned(
+            self.without_zero_delays().ok()?.core.a().clone(),
+        ))
+    }
+    fn check_step<I: Input + ?Sized>(&self, _h: f64, _x0: &[f64], _input: &I) -> Result<()> {
+        // checked in the run, at the inner step
+        Ok(())
     }
     fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {
         // every delay replaced by 1 (Padé of order 0): the same dc gain; its poles are not

@@ -100,6 +100,20 @@ pub(crate) const GRID_STEP_ROUNDING: f64 = 1e-12;
 pub(crate) const DELAY_STEP_ROUNDING: f64 = 1e-9;
 
 // ---------------------------------------------------------------------------------------------
+// the step-size check of RK4 runs
+
+/// A mode whose real part is positive but within `1e-12` of its magnitude is marginal, not
+/// growing: the eigenvalues of a matrix with modes on the imaginary axis come out with real
+/// parts of rounding size (`1e-16 |λ|`), and `1e-12` keeps a margin of four orders over that
+/// while no growth a user means (a time constant 10¹² times the period) is that small.
+pub(crate) const MARGINAL_MODE: f64 = 1e-12;
+
+/// A step is refused when it makes a decaying or marginal mode grow by more than `1e-12` per
+/// step: `|R(hλ)|` of a marginal mode at a stable step is 1 to rounding (`1e-16`), and a
+/// growth of `1e-12` per step takes 10⁹ steps (the longest run allowed) to reach 0.1 %.
+pub(crate) const STEP_GROWTH: f64 = 1e-12;
+
+// ---------------------------------------------------------------------------------------------
 // Newton iterations (equilibrium search)
 
 /// Default residual tolerance of the Newton equilibrium search: `max_i |f_i| ≤ 1e-12`, about

@@ -232,6 +232,9 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
         let g = core
             .select_inputs(&(0..m).collect::<Vec<_>>())?
             .select_outputs(&(0..p).collect::<Vec<_>>())?;
+        if grid.n_steps > 0 {
+            super::stability::check_step(grid.dt(), g.a())?;
+        }
         return lti::run(&g, input, x0, grid, sink);
     }
     let (inner, refine, shifts) = if grid.n_steps == 0 {
@@ -240,6 +243,10 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
         inner_grid(grid, delays)?
     };
     let h = if inner.n_steps == 0 { 1.0 } else { inner.dt() };
+    if inner.n_steps > 0 {
+        // RK4's stability at the step taken: the delayed signals are inputs of the core
+        super::stability::check_step(h, core.a())?;
+    }
     // the history the method of steps keeps: states, their derivatives at both ends of every
     // step, the delay channels' values at nodes, ends and mid-steps
     let (n, nodes) = (core.n_states(), inner.n_steps as f64 + 1.0);

@@ -63,6 +63,7 @@ pub mod record;
 pub mod response;
 mod rk4;
 mod scalar;
+pub mod stability;
 pub mod step_info;
 mod system;
 

@@ -7,6 +7,7 @@
 
 use super::grid::Grid;
 use super::input::Input;
+use super::stability::ModesMatrix;
 use crate::error::Result;
 use crate::ss::StateSpace;
 
@@ -75,6 +76,21 @@ pub trait RunRk4 {
     fn dims(&self) -> Dims;
     /// Runs with RK4 from `start` into `sink`.
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()>;
+    /// The matrix whose eigenvalues are the system's modes at the start of a run from `x0`
+    /// under `input` (`A`; the Jacobian `∂f/∂x` at `(0, x0, u(0))`); `None` when it is not
+    /// finite.
+    fn modes_matrix<I: Input + ?Sized>(&self, x0: &[f64], input: &I) -> ModesMatrix<'_>;
+    /// Checks a run's step `h` against RK4's stability region (see
+    /// [`stability`](super::stability)); delay models check their inner step in their run.
+    ///
+    /// # Errors
+    /// [`Error::UnstableStep`](crate::Error::UnstableStep).
+    fn check_step<I: Input + ?Sized>(&self, h: f64, x0: &[f64], input: &I) -> Result<()> {
+        match self.modes_matrix(x0, input) {
+            Some(m) => super::stability::check_step(h, &m),
+            None => Ok(()),
+        }
+    }
     /// The LTI model whose dc gain is the steady state of a step on `input`, and whether its
     /// poles are the system's (`None` for nonlinear models: no dc gain).
     fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {

@@ -7,6 +7,7 @@ use super::nonlinear::{Dynamics, Rk4Work, Scalar};
 use super::plumbing::{Dims, Runner, Shape, Sink, Start};
 use super::record::{Destination, Record};
 use super::response::{Response, StepOf};
+use super::stability::{largest_stable_step_of_modes, step_for_accuracy_of_modes};
 use super::system::Simulate;
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
@@ -83,14 +84,23 @@ impl Rk4 {
     /// `.stream(f)` hands `(t, x, y)` to `f`.
     ///
     /// LTI models take the fast path (the RK4 step as a fixed linear map); nonlinear models
-    /// the four stages, calling `f` exactly 4 times a step (the chapter's (4-229)). Inputs are
+    /// the four stages, calling `f` exactly 4 times a step (the chapter's (4-229)), and n
+    /// times more at the start (with dual numbers, for the Jacobian of the step check). Inputs are
     /// sampled at `t`, `t + dt/2` and `t + dt`.
+    ///
+    /// Before the loop, the step is checked against RK4's stability region (see
+    /// [`stability`](super::stability)): a step that makes a decaying or marginal mode of the
+    /// model grow — the eigenvalues of A, of a nonlinear model's Jacobian at the start — is
+    /// refused, naming the mode and the largest stable step.
     ///
     /// # Errors
     /// [`Error::LengthMismatch`] if the input or `x0` do not fit the system (checked before
-    /// the loop); [`Error::NonFinite`] for a non-finite `x0`; [`Error::Diverged`] if the state
-    /// stops being finite; [`Error::InvalidParameter`] for `Record::every(0)`; bad times as
-    /// [`Grid::new`].
+    /// the loop); [`Error::NonFinite`] for a non-finite `x0`; [`Error::UnstableStep`] for a
+    /// step beyond RK4's stability region; [`Error::TooLarge`] for more steps than
+    /// [`MAX_STEPS`](crate::limits::MAX_STEPS) or more values to store than
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES); [`Error::Diverged`] if the
+    /// state stops being finite; [`Error::InvalidParameter`] for `Record::every(0)`; bad times
+    /// as [`Grid::new`].
     ///
     /// ```
     /// use dynsys::prelude::*;
@@ -119,7 +129,12 @@ impl Rk4 {
     {
         let Dims { n, m, p } = system.dims();
         check_dims(n, m, input.n_inputs(), x0)?;
+        record.check()?;
         let grid = self.grid(0.0, t_end)?;
+        if grid.n_steps > 0 {
+            // RK4's stability region against the modes at the start (sim::stability)
+            system.check_step(grid.dt(), x0, input)?;
+        }
         let shape = Shape {
             n_states: n,
             n_outputs: p,
@@ -134,6 +149,65 @@ impl Rk4 {
                 grid,
             },
         )
+    }
+
+    /// The largest step at which RK4 keeps every decaying and marginal mode of `system` stable,
+    /// the modes taken at the start of a run from `x0` under `input` (the eigenvalues of A, of
+    /// a delay model's core, of a nonlinear model's Jacobian `∂f/∂x` at `(0, x0, u(0))`); `∞`
+    /// when no mode limits the step. A run with a larger step is refused with
+    /// [`Error::UnstableStep`].
+    ///
+    /// # Errors
+    /// As [`run`](Self::run) for the sizes and `x0`; [`Error::Invalid`] when the modes cannot
+    /// be computed (a Jacobian that is not finite at the start, an eigenvalue iteration that
+    /// fails).
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// use dynsys::models::dc_motor::DcMotor;
+    /// let motor = DcMotor::default().voltage_to_speed();
+    /// let x0 = vec![0.0; motor.n_states()];
+    /// let h = Rk4::largest_stable_step(&motor, &StepInput::unit(), &x0)?;
+    /// assert!(h > 1e-3 && h < 2e-3);                 // the electrical pole near −1935 rad/s
+    /// assert!(Rk4::new(1.1 * h)?.step_response(&motor, 0, 0.1).is_err());
+    /// assert!(Rk4::new(0.9 * h)?.step_response(&motor, 0, 0.1).is_ok());
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn largest_stable_step<S: Simulate + ?Sized, I: Input + ?Sized>(
+        system: &S,
+        input: &I,
+        x0: &[f64],
+    ) -> Result<f64> {
+        Ok(largest_stable_step_of_modes(&modes_at(system, input, x0)?))
+    }
+
+    /// The largest step at which RK4 follows every mode of `system` (at the start of a run
+    /// from `x0` under `input`, as [`largest_stable_step`](Self::largest_stable_step)) to the
+    /// relative error `rel_tol` over the mode's own time scale `1/|λ|` — about
+    /// `h |λ| ≤ (120 rel_tol)^{1/4}` — and keeps it stable (see
+    /// [`step_for_accuracy_of_modes`](super::stability::step_for_accuracy_of_modes)). The
+    /// input's own time scales come on top.
+    ///
+    /// # Errors
+    /// As [`largest_stable_step`](Self::largest_stable_step); [`Error::InvalidParameter`]
+    /// unless `1e-15 <= rel_tol < 1`.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// let g = TransferFunction::new(&[1.0], &[1.0, 1.0])?.to_state_space()?;
+    /// let h = Rk4::step_for_accuracy(&g, &StepInput::unit(), &[0.0], 1e-8)?;
+    /// let r = Rk4::new(h)?.step_response(&g, 0, 1.0)?;
+    /// let exact = 1.0 - (-1.0f64).exp();
+    /// assert!((r.output(0).last().unwrap() - exact).abs() < 1e-8);
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn step_for_accuracy<S: Simulate + ?Sized, I: Input + ?Sized>(
+        system: &S,
+        input: &I,
+        x0: &[f64],
+        rel_tol: f64,
+    ) -> Result<f64> {
+        step_for_accuracy_of_modes(&modes_at(system, input, x0)?, rel_tol)
     }
 
     /// The response to `input` from `x0`, every sample kept (python-control's
@@ -285,6 +359,26 @@ impl Rk4 {
         apply(x, h, &s);
         Ok(())
     }
+}
+
+/// The modes of `system` at the start of a run from `x0` under `input`.
+fn modes_at<S: Simulate + ?Sized, I: Input + ?Sized>(
+    system: &S,
+    input: &I,
+    x0: &[f64],
+) -> Result<Vec<num_complex::Complex64>> {
+    let Dims { n, m, .. } = system.dims();
+    check_dims(n, m, input.n_inputs(), x0)?;
+    let Some(a) = system.modes_matrix(x0, input) else {
+        return Err(Error::Invalid {
+            what: "the modes at the start cannot be computed: the Jacobian ∂f/∂x at (x0, u(0)) \
+                   is not finite"
+                .into(),
+        });
+    };
+    crate::linalg::eigen::eigenvalues(&a).map_err(|e| Error::Invalid {
+        what: format!("the modes at the start cannot be computed: {e}"),
+    })
 }
 
 pub(crate) fn check_input_index(input: usize, m: usize) -> Result<()> {

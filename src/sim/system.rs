@@ -1,8 +1,11 @@
 //! [`Simulate`]: what the integrator runs.
 
+use std::borrow::Cow;
+
 use super::input::Input;
 use super::nonlinear::Dynamics;
 use super::plumbing::{Dims, RunRk4, Sink, Start};
+use super::stability::{ModesMatrix, jacobian};
 use super::{lti, nonlinear};
 use crate::error::Result;
 use crate::ss::StateSpace;
@@ -25,6 +28,9 @@ impl RunRk4 for StateSpace {
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()> {
         lti::run(self, start.input, start.x0, start.grid, sink)
     }
+    fn modes_matrix<I: Input + ?Sized>(&self, _x0: &[f64], _input: &I) -> ModesMatrix<'_> {
+        Some(Cow::Borrowed(self.a()))
+    }
     fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {
         Some((self.select_inputs(&[input]).ok()?, true))
     }
@@ -36,5 +42,13 @@ impl<D: Dynamics + ?Sized> RunRk4 for D {
     }
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()> {
         nonlinear::run(self, start.input, start.x0, start.grid, sink)
+    }
+    fn modes_matrix<I: Input + ?Sized>(&self, x0: &[f64], input: &I) -> ModesMatrix<'_> {
+        let mut u = vec![0.0; self.n_inputs()];
+        input.eval(0.0, &mut u);
+        if !u.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        jacobian(self, 0.0, x0, &u).map(Cow::Owned)
     }
 }

@@ -225,7 +225,7 @@ fn bad_parameters_are_rejected() {
     let cases = [
         (SunTrackerParams { w: 0.0, ..d }, "slit width W = 0"),
         (SunTrackerParams { l: -1.0, ..d }, "slit distance L = -1"),
-        (SunTrackerParams { c: 0.5e-3, ..d }, "cell width C = 0.0005"),
+        (SunTrackerParams { c: 0.5e-3, ..d }, "cell width C = 5e-4"),
         (
             SunTrackerParams { i: f64::NAN, ..d },
             "cell current I = NaN",

@@ -290,7 +290,9 @@ fn f_is_called_four_times_a_step_and_g_once_a_sample() {
         let r = sim
             .forced_response(&model, &StepInput::unit(), &vec![0.0; n], 1.0)
             .unwrap();
-        assert_eq!(model.f.get(), 4 * 100);
+        // four times a step, and n times (dual numbers, one direction each) at the start for
+        // the Jacobian of the step-size check (issue 11)
+        assert_eq!(model.f.get(), 4 * 100 + n);
         assert_eq!(model.g.get(), 101);
         assert_eq!(r.n_samples(), 101);
         model.f.set(0);
@@ -304,7 +306,7 @@ fn f_is_called_four_times_a_step_and_g_once_a_sample() {
                 Record::every(8),
             )
             .unwrap();
-        assert_eq!(model.f.get(), 4 * 100);
+        assert_eq!(model.f.get(), 4 * 100 + n);
         assert_eq!(model.g.get(), r.n_samples());
         assert_eq!(r.n_samples(), 100 / 8 + 2); // 0, 8, ..., 96, and 100
         // the public single step calls f four times too
@@ -344,11 +346,16 @@ fn grid_lands_exactly_on_t_end_without_drift() {
         Rk4::new(0.1).unwrap().grid(0.0, 1.1000001).unwrap().n_steps,
         12
     );
-    // a run's recorded times are t_k = k (span / n), the last exactly t_end
-    let ss = dc_motor();
-    let r = Rk4::new(0.1).unwrap().step_response(&ss, 0, 0.3).unwrap();
+    // a run's recorded times are t_k = k (span / n), the last exactly t_end (a slow lag: the
+    // dc motor is unstable under RK4 at h = 0.1, refused since issue 11)
+    let lag = TransferFunction::new(&[1.0], &[1.0, 1.0])
+        .unwrap()
+        .to_state_space()
+        .unwrap();
+    let r = Rk4::new(0.1).unwrap().step_response(&lag, 0, 0.3).unwrap();
     let dt = 0.3 / 3.0;
     assert_eq!(r.times(), &[0.0, dt, 2.0 * dt, 0.3]);
+    let ss = dc_motor();
     let r = Rk4::new(1e-4)
         .unwrap()
         .run(

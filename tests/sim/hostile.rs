@@ -131,3 +131,185 @@ fn step_info_of_times_out_of_order_is_an_error() {
         assert!(e.to_string().contains("increase"), "{t:?}: {e}");
     }
 }
+
+// ------------------------------------------------------------------ the step-size trap
+
+/// The case: `x' = −1e4 x + 1e4 u` with h = 1e-3 returned `Ok` and −1.6e123 after
+/// 0.05 s (R(−10) = 291 per step). Now an error naming the mode and the largest stable step,
+/// and pointing to the exact zero-order-hold stepper.
+#[test]
+fn a_step_beyond_the_stability_region_is_refused() {
+    let g = StateSpace::new(
+        nalgebra::dmatrix![-1e4],
+        nalgebra::dmatrix![1e4],
+        nalgebra::dmatrix![1.0],
+        nalgebra::dmatrix![0.0],
+    )
+    .unwrap();
+    let e = Rk4::new(1e-3)
+        .unwrap()
+        .step_response(&g, 0, 0.05)
+        .unwrap_err();
+    match &e {
+        Error::UnstableStep {
+            step,
+            mode,
+            growth,
+            largest_stable_step,
+        } => {
+            assert_eq!(*step, 1e-3);
+            assert_eq!(*mode, Complex64::new(-1e4, 0.0));
+            assert!((growth - 291.0).abs() < 1e-9);
+            // the real-axis limit of RK4, h |λ| = 2.7853
+            assert!((largest_stable_step * 1e4 - 2.785293563405282).abs() < 1e-9);
+        }
+        other => panic!("{other:?}"),
+    }
+    let text = e.to_string();
+    assert!(
+        text.contains("-10000") && text.contains("2.785e-4 s"),
+        "{text}"
+    );
+    assert!(text.contains("Zoh"), "{text}");
+    // below the limit the run is accurate to RK4's error
+    let r = Rk4::new(2e-4).unwrap().step_response(&g, 0, 0.05).unwrap();
+    assert!((r.output(0).last().unwrap() - 1.0).abs() < 1e-12);
+    // the advice functions
+    let h = Rk4::largest_stable_step(&g, &StepInput::unit(), &[0.0]).unwrap();
+    assert!((h * 1e4 - 2.785293563405282).abs() < 1e-9);
+    let h = Rk4::step_for_accuracy(&g, &StepInput::unit(), &[0.0], 1e-10).unwrap();
+    assert!(h < 1e-5 && h > 1e-6, "{h}");
+}
+
+/// The dc motor: a 1 ms step on a motor with an electrical time constant of 0.1 ms.
+#[test]
+fn the_dc_motor_with_a_careless_step_is_refused() {
+    let motor = DcMotor::new(DcMotorParams {
+        la: 1e-4,
+        ..DcMotorParams::default()
+    })
+    .unwrap();
+    let sim = Rk4::new(1e-3).unwrap();
+    for r in [
+        sim.step_response(&motor.voltage_to_speed(), 0, 1.0),
+        sim.step_response(&motor.state_space(), 0, 1.0),
+    ] {
+        match r {
+            Err(Error::UnstableStep {
+                mode,
+                largest_stable_step,
+                ..
+            }) => {
+                assert!(mode.re < -1e4, "{mode}");
+                assert!(largest_stable_step < 2e-4 && largest_stable_step > 1e-4);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
+
+/// Marginal modes (an undamped oscillator) are stable under RK4 up to h ω = 2√2; a step
+/// beyond makes them grow: refused. Integrators never limit the step.
+#[test]
+fn marginal_modes_and_integrators() {
+    let osc = TransferFunction::new(&[1.0], &[1.0, 0.0, 100.0])
+        .unwrap()
+        .to_state_space()
+        .unwrap();
+    let limit = 8f64.sqrt() / 10.0;
+    // runs of exactly 20 steps (the grid's step is the step asked for)
+    let (below, above) = (0.99 * limit, 1.01 * limit);
+    assert!(
+        Rk4::new(below)
+            .unwrap()
+            .initial_response(&osc, &[1.0, 0.0], 20.0 * below)
+            .is_ok()
+    );
+    assert!(matches!(
+        Rk4::new(above)
+            .unwrap()
+            .initial_response(&osc, &[1.0, 0.0], 20.0 * above),
+        Err(Error::UnstableStep { .. })
+    ));
+    let double_integrator = TransferFunction::new(&[1.0], &[1.0, 0.0, 0.0])
+        .unwrap()
+        .to_state_space()
+        .unwrap();
+    assert!(
+        Rk4::new(10.0)
+            .unwrap()
+            .step_response(&double_integrator, 0, 100.0)
+            .is_ok()
+    );
+}
+
+/// A nonlinear model is checked at its start with the exact Jacobian: the pendulum
+/// `θ'' = −(g/l) sin θ` with g/l = 1e6 at h = 0.01 (|hλ| = 10 on the imaginary axis).
+#[test]
+fn a_nonlinear_model_is_checked_with_its_jacobian_at_the_start() {
+    struct Stiff;
+    impl Dynamics for Stiff {
+        fn n_states(&self) -> usize {
+            2
+        }
+        fn n_inputs(&self) -> usize {
+            0
+        }
+        fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+            dx[0] = x[1];
+            dx[1] = -(x[0].sin() * 1e6);
+        }
+    }
+    let e = Rk4::new(1e-2)
+        .unwrap()
+        .initial_response(&Stiff, &[0.1, 0.0], 1.0)
+        .unwrap_err();
+    match e {
+        Error::UnstableStep { mode, .. } => {
+            assert!((mode.im.abs() - 1e3 * 0.1f64.cos().sqrt()).abs() < 1e-6)
+        }
+        other => panic!("{other:?}"),
+    }
+    let h = Rk4::largest_stable_step(&Stiff, &Zero(0), &[0.1, 0.0]).unwrap();
+    assert!(
+        Rk4::new(0.9 * h)
+            .unwrap()
+            .initial_response(&Stiff, &[0.1, 0.0], 0.01)
+            .is_ok()
+    );
+    // a model whose Jacobian is not finite at the start is run unchecked (√x at 0)
+    struct Tank;
+    impl Dynamics for Tank {
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn n_inputs(&self) -> usize {
+            0
+        }
+        fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+            dx[0] = -(x[0].abs().sqrt());
+        }
+    }
+    assert!(
+        Rk4::new(1e-3)
+            .unwrap()
+            .initial_response(&Tank, &[0.0], 0.01)
+            .is_ok()
+    );
+    assert!(Rk4::largest_stable_step(&Tank, &Zero(0), &[0.0]).is_err());
+}
+
+/// A delay model is checked at the step its run takes (the inner grid), with its core's A.
+#[test]
+fn a_delay_model_is_checked_at_its_inner_step() {
+    let fast = TransferFunction::new(&[1e4], &[1.0, 1e4])
+        .unwrap()
+        .to_state_space()
+        .unwrap();
+    let d = DelayedSystem::new(fast, 0.05, 0.0).unwrap();
+    assert!(matches!(
+        Rk4::new(1e-3).unwrap().step_response(&d, 0, 0.2),
+        Err(Error::UnstableStep { .. })
+    ));
+    assert!(Rk4::new(2e-4).unwrap().step_response(&d, 0, 0.2).is_ok());
+}
