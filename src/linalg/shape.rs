@@ -33,6 +33,7 @@ impl RawMatrix {
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] naming `what` when `rows · cols` is not `data.len()`.
+#[cfg_attr(not(feature = "serde"), allow(dead_code))]
 pub(crate) fn from_column_major(
     what: &str,
     data: Vec<f64>,

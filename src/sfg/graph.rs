@@ -122,24 +122,40 @@ impl SignalFlowGraph {
         out
     }
 
-    /// Nodes (with index >= `lowest`) from which `target` can be reached through nodes with
-    /// index >= `lowest`.
-    pub(super) fn reaches(&self, target: usize, lowest: usize) -> Vec<bool> {
+    /// The incoming neighbours of every node (one list per node).
+    pub(super) fn incoming(&self) -> Vec<Vec<usize>> {
         let mut incoming = vec![Vec::new(); self.names.len()];
         for b in &self.branches {
             incoming[b.to].push(b.from);
         }
-        let mut ok = vec![false; self.names.len()];
+        incoming
+    }
+
+    /// Marks in `ok` the nodes (with index >= `lowest`) from which `target` can be reached
+    /// through nodes with index >= `lowest`, given the [`incoming`](Self::incoming) lists;
+    /// `ok` must be all false on entry, and `touched` receives the nodes marked (so that the
+    /// caller can clear them in time proportional to them). Returns the nodes visited.
+    pub(super) fn mark_reaching(
+        incoming: &[Vec<usize>],
+        target: usize,
+        lowest: usize,
+        ok: &mut [bool],
+        touched: &mut Vec<usize>,
+    ) -> usize {
         ok[target] = true;
+        touched.push(target);
         let mut stack = vec![target];
+        let mut visited = 0;
         while let Some(v) = stack.pop() {
             for &u in &incoming[v] {
+                visited += 1;
                 if u >= lowest && !ok[u] {
                     ok[u] = true;
+                    touched.push(u);
                     stack.push(u);
                 }
             }
         }
-        ok
+        visited
     }
 }

@@ -9,7 +9,9 @@ use crate::tf::TransferFunction;
 use super::graph::SignalFlowGraph;
 #[cfg(doc)]
 use super::limits::{MAX_FORWARD_PATHS, MAX_LOOPS};
-use super::limits::{MAX_LOOP_SETS, MAX_SEARCH_STEPS, too_complex};
+use super::limits::{
+    MAX_GAIN_WORK, MAX_LOOP_SET_ENTRIES, MAX_LOOP_SETS, MAX_SEARCH_STEPS, too_complex,
+};
 use super::paths::Path;
 
 /// Everything Mason's gain formula used to find the gain from `source` to `sink`.
@@ -125,8 +127,10 @@ impl SignalFlowGraph {
     /// `source` has incoming branches (the formula holds between an *input* node and another
     /// node: add a new input node with a unit branch into it); [`Error::TooComplex`] as
     /// [`loops`](Self::loops), [`forward_paths`](Self::forward_paths) and
-    /// [`non_touching_loop_sets`](Self::non_touching_loop_sets); [`Error::ZeroDenominator`] if
-    /// `Δ` is identically zero (the graph's equations have no unique solution).
+    /// [`non_touching_loop_sets`](Self::non_touching_loop_sets), and beyond [`MAX_GAIN_WORK`]
+    /// multiply-adds of the gain's arithmetic; [`Error::NonFinite`] when a product of gains
+    /// overflows f64; [`Error::ZeroDenominator`] if `Δ` is identically zero (the graph's
+    /// equations have no unique solution).
     ///
     /// ```
     /// use dynsys::prelude::*;
@@ -177,7 +181,8 @@ impl SignalFlowGraph {
         // Δ: 1 (the empty set) and the signed products of every non-touching set
         let mut delta_terms = vec![(1.0, Vec::new())];
         delta_terms.extend(sets.iter().map(|(s, _)| (sign(s), set_branches(s))));
-        let delta = self.sum_terms(&delta_terms, &loop_branches)?;
+        let mut work = 0.0;
+        let delta = self.sum_terms(&delta_terms, &loop_branches, &mut work)?;
 
         let mut untouched = Vec::with_capacity(paths.len());
         let mut cofactors = Vec::with_capacity(paths.len());
@@ -196,7 +201,7 @@ impl SignalFlowGraph {
                 return Err(too_complex("terms of Σ P_k Δ_k", MAX_LOOP_SETS));
             }
             let rel = sorted_unique(free.iter().flat_map(|&i| loops[i].branches.clone()));
-            cofactors.push(self.sum_terms(&terms, &rel)?);
+            cofactors.push(self.sum_terms(&terms, &rel, &mut work)?);
             for (sg, t) in terms {
                 let mut t = t;
                 t.extend(p.branches.iter().copied());
@@ -210,8 +215,8 @@ impl SignalFlowGraph {
                 .copied()
                 .chain(paths.iter().flat_map(|p| p.branches.clone())),
         );
-        let num = self.sum_terms(&num_terms, &all)?;
-        let den = self.sum_terms(&delta_terms, &all)?;
+        let num = self.sum_terms(&num_terms, &all, &mut work)?;
+        let den = self.sum_terms(&delta_terms, &all, &mut work)?;
         // both are over the same Π d_e of `all`: the gain is the ratio of their numerators
         if den.num().is_zero() {
             return Err(Error::ZeroDenominator);
@@ -242,7 +247,34 @@ impl SignalFlowGraph {
 
     /// `Σ sign_t Π_{e∈t} g_e` written over `Π_{e∈rel} d_e`: numerator
     /// `Σ sign_t Π_{e∈t} n_e Π_{e∈rel∖t} d_e`, with rounding noise zeroed.
-    fn sum_terms(&self, terms: &[(f64, Vec<usize>)], rel: &[usize]) -> Result<TransferFunction> {
+    ///
+    /// Its polynomial arithmetic is estimated first — `terms · Σ_e (deg_e + 1) · (D + 1)`
+    /// multiply-adds, `deg_e` the larger degree of a branch's numerator and denominator, `D`
+    /// their sum — and added to `work`, refused beyond [`MAX_GAIN_WORK`].
+    ///
+    /// # Errors
+    /// [`Error::TooComplex`] beyond the work limit; [`Error::NonFinite`] when a term's
+    /// coefficients overflow f64 (they were zeroed as rounding noise before issue 11).
+    fn sum_terms(
+        &self,
+        terms: &[(f64, Vec<usize>)],
+        rel: &[usize],
+        work: &mut f64,
+    ) -> Result<TransferFunction> {
+        let degree = |e: usize| {
+            let g = &self.branches[e].gain;
+            g.num().degree().max(g.den().degree())
+        };
+        let total: usize = rel.iter().map(|&e| degree(e)).sum();
+        let per_term: f64 =
+            rel.iter().map(|&e| (degree(e) + 1) as f64).sum::<f64>() * (total + 1) as f64;
+        *work += terms.len() as f64 * per_term;
+        if *work > MAX_GAIN_WORK as f64 {
+            return Err(too_complex(
+                "coefficient multiply-adds of the gain's polynomial arithmetic",
+                MAX_GAIN_WORK,
+            ));
+        }
         let abs = |p: &Poly| Poly::from_vec_unchecked(p.coeffs().iter().map(|c| c.abs()).collect());
         let mut den = Poly::constant(1.0);
         for &e in rel {
@@ -280,6 +312,22 @@ impl SignalFlowGraph {
             for &e in t {
                 in_term[e] = false;
             }
+            if !(p.is_finite() && q.is_finite()) {
+                let (index, value) = p
+                    .coeffs()
+                    .iter()
+                    .chain(q.coeffs())
+                    .enumerate()
+                    .find(|(_, v)| !v.is_finite())
+                    .map_or((0, f64::INFINITY), |(i, v)| (i, *v));
+                return Err(Error::NonFinite {
+                    what: "a term of Mason's gain formula (a product of loop and path gains \
+                           overflows f64; rescale the gains)"
+                        .into(),
+                    index,
+                    value,
+                });
+            }
             let deg = p.degree().max(q.degree());
             if acc.len() <= deg {
                 acc.resize(deg + 1, 0.0);
@@ -290,6 +338,10 @@ impl SignalFlowGraph {
                 mag[k] += q.coeff(k);
             }
         }
+        crate::error::check_finite(
+            "the sum of the terms of Mason's gain formula (it overflows f64)",
+            &acc,
+        )?;
         let tol = (rel.len() + terms.len() + 1) as f64 * f64::EPSILON;
         for (a, m) in acc.iter_mut().zip(&mag) {
             if a.abs() <= tol * m {
@@ -308,33 +360,67 @@ fn sorted_unique(it: impl Iterator<Item = usize>) -> Vec<usize> {
     v
 }
 
-/// Every non-empty set of mutually disjoint masks, as (sorted indices, union mask).
+/// Every non-empty set of mutually disjoint masks, as (sorted indices, union mask), in
+/// depth-first order, with an explicit stack (10 000 disjoint self-loops overflowed the call
+/// stack of the recursive search).
+///
+/// # Errors
+/// [`Error::TooComplex`] beyond [`MAX_LOOP_SETS`] sets, [`MAX_LOOP_SET_ENTRIES`] stored
+/// entries or [`MAX_SEARCH_STEPS`] disjointness tests.
 fn independent_sets(masks: &[Bits]) -> Result<Vec<(Vec<usize>, Bits)>> {
     let mut out = Vec::new();
-    fn rec(
-        masks: &[Bits],
-        start: usize,
-        cur: &mut Vec<usize>,
-        union: &Bits,
-        out: &mut Vec<(Vec<usize>, Bits)>,
-    ) -> Result<()> {
-        for j in start..masks.len() {
-            if union.disjoint(&masks[j]) {
+    let Some(first) = masks.first() else {
+        return Ok(out);
+    };
+    let words = first.0.len();
+    let (mut entries, mut steps) = (0usize, 0usize);
+    // the chosen loops, the union of their nodes after each choice, and where each level's
+    // search for its next loop goes on
+    let mut cur: Vec<usize> = Vec::new();
+    let mut unions: Vec<Bits> = vec![Bits(vec![0; words])];
+    let mut next: Vec<usize> = vec![0];
+    while let (Some(&from), Some(union)) = (next.last(), unions.last()) {
+        let mut found = None;
+        for (j, m) in masks.iter().enumerate().skip(from) {
+            steps += 1;
+            if steps > MAX_SEARCH_STEPS {
+                return Err(too_complex(
+                    "search steps of the sets of non-touching loops",
+                    MAX_SEARCH_STEPS,
+                ));
+            }
+            if union.disjoint(m) {
+                found = Some(j);
+                break;
+            }
+        }
+        match found {
+            Some(j) => {
+                if let Some(n) = next.last_mut() {
+                    *n = j + 1;
+                }
                 cur.push(j);
                 let u = union.union(&masks[j]);
+                entries += cur.len() + words;
+                if entries > MAX_LOOP_SET_ENTRIES {
+                    return Err(too_complex(
+                        "entries stored for the sets of non-touching loops",
+                        MAX_LOOP_SET_ENTRIES,
+                    ));
+                }
                 out.push((cur.clone(), u.clone()));
                 if out.len() > MAX_LOOP_SETS {
                     return Err(too_complex("sets of non-touching loops", MAX_LOOP_SETS));
                 }
-                rec(masks, j + 1, cur, &u, out)?;
+                unions.push(u);
+                next.push(j + 1);
+            }
+            None => {
+                next.pop();
+                unions.pop();
                 cur.pop();
             }
         }
-        Ok(())
-    }
-    if let Some(first) = masks.first() {
-        let empty = Bits(vec![0; first.0.len()]);
-        rec(masks, 0, &mut Vec::new(), &empty, &mut out)?;
     }
     Ok(out)
 }

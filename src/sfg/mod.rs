@@ -31,10 +31,14 @@
 //! [`BlockDiagram::to_signal_flow_graph`](crate::connect::BlockDiagram::to_signal_flow_graph).
 //!
 //! # Limits
-//! Loops and paths of a graph can be exponentially many. The enumeration stops with
-//! [`Error::TooComplex`] beyond [`MAX_LOOPS`] loops, [`MAX_FORWARD_PATHS`] forward paths,
-//! [`MAX_LOOP_SETS`] sets of non-touching loops, or [`MAX_SEARCH_STEPS`] steps of the
-//! depth-first searches, instead of running for hours.
+//! Loops and paths of a graph can be exponentially many, and so can the terms of `Δ`. The
+//! formula stops with [`Error::TooComplex`] beyond [`MAX_LOOPS`] loops, [`MAX_FORWARD_PATHS`]
+//! forward paths, [`MAX_LOOP_SETS`] sets of non-touching loops, [`MAX_LOOP_SET_ENTRIES`]
+//! entries stored for them (memory), [`MAX_SEARCH_STEPS`] steps of the searches, or
+//! [`MAX_GAIN_WORK`] multiply-adds of its polynomial arithmetic (estimated before it starts),
+//! instead of running for hours or exhausting memory: time and memory are bounded, not only
+//! the counts. Every search uses an explicit stack, never recursion, so no graph overflows
+//! the call stack. A product of gains that overflows f64 is [`Error::NonFinite`].
 //!
 //! # State diagrams
 //! A graph whose branches are constants and integrators `k/s` is a state diagram:
@@ -75,7 +79,10 @@ mod state_diagram;
 
 pub use display::one_line;
 pub use graph::{Branch, SignalFlowGraph};
-pub use limits::{MAX_FORWARD_PATHS, MAX_LOOP_SETS, MAX_LOOPS, MAX_SEARCH_STEPS};
+pub use limits::{
+    MAX_FORWARD_PATHS, MAX_GAIN_WORK, MAX_LOOP_SET_ENTRIES, MAX_LOOP_SETS, MAX_LOOPS,
+    MAX_SEARCH_STEPS,
+};
 pub use mason::MasonGain;
 pub use paths::Path;
 

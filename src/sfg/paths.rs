@@ -139,10 +139,24 @@ impl SignalFlowGraph {
     /// [`Error::TooComplex`] beyond [`MAX_LOOPS`] loops or [`MAX_SEARCH_STEPS`] search steps.
     pub fn loops(&self) -> Result<Vec<Path>> {
         let out = self.outgoing();
+        let incoming = self.incoming();
         let mut loops = Vec::new();
         let mut steps = 0usize;
+        let mut ok = vec![false; self.names.len()];
+        let mut touched = Vec::new();
         for start in 0..self.names.len() {
-            let ok = self.reaches(start, start);
+            for &v in &touched {
+                ok[v] = false;
+            }
+            touched.clear();
+            steps += SignalFlowGraph::mark_reaching(&incoming, start, start, &mut ok, &mut touched);
+            if steps > MAX_SEARCH_STEPS {
+                return Err(too_complex(
+                    "search steps of the loop enumeration",
+                    MAX_SEARCH_STEPS,
+                ));
+            }
+            let ok = &ok;
             let reached = |w: usize| {
                 if w == start {
                     Reached::Found
@@ -178,7 +192,8 @@ impl SignalFlowGraph {
                 what: format!("forward paths: source and sink are the same node `{source}`"),
             });
         }
-        let ok = self.reaches(dst, 0);
+        let mut ok = vec![false; self.names.len()];
+        SignalFlowGraph::mark_reaching(&self.incoming(), dst, 0, &mut ok, &mut Vec::new());
         let mut paths = Vec::new();
         if !ok[src] {
             return Ok(paths);

@@ -11,6 +11,7 @@ mod common {
 
 mod chapter;
 mod errors;
+mod hostile;
 mod models;
 mod properties;
 mod sfg_errors;
