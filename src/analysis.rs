@@ -130,14 +130,43 @@ pub fn time_constants(poles: &[Complex64]) -> Vec<f64> {
 }
 
 /// `n` frequencies spaced evenly in log10 from `10^lo` to `10^hi` (inclusive).
-pub fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    match n {
+///
+/// # Errors
+/// [`Error::TooLarge`] for more than [`MAX_POINTS`](crate::limits::MAX_POINTS) points (refused
+/// before any allocation: `logspace(0, 1, usize::MAX)` overflowed); [`Error::InvalidParameter`]
+/// when `lo` or `hi` is not finite or `10^lo`, `10^hi` leave the range of f64 (0 or ∞).
+///
+/// ```
+/// let w = dynsys::analysis::logspace(-1.0, 2.0, 4)?;
+/// assert_eq!(w, vec![0.1, 1.0, 10.0, 100.0]);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn logspace(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
+    crate::error::check_limit(
+        "points of logspace",
+        n as f64,
+        crate::limits::MAX_POINTS as f64,
+    )?;
+    for (name, v) in [
+        ("logspace lower exponent lo", lo),
+        ("logspace upper exponent hi", hi),
+    ] {
+        let p = 10f64.powf(v);
+        if !(p.is_finite() && p > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: name.into(),
+                value: v,
+                reason: "10^value must be a positive finite f64 (|value| below about 307)".into(),
+            });
+        }
+    }
+    Ok(match n {
         0 => Vec::new(),
         1 => vec![10f64.powf(lo)],
         _ => (0..n)
             .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / (n - 1) as f64))
             .collect(),
-    }
+    })
 }
 
 /// Magnitude (dB) and phase (degrees, unwrapped) of a frequency response.
@@ -327,7 +356,7 @@ mod tests {
     fn phase_unwraps() {
         // triple integrator-like phase: -270 degrees must not wrap to +90
         let g = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
-        let w = logspace(-2.0, 3.0, 200);
+        let w = logspace(-2.0, 3.0, 200).unwrap();
         let b = g.bode(&w);
         assert!((b.phase_deg.last().unwrap() + 270.0).abs() < 1.0);
         assert!(b.phase_deg.windows(2).all(|p| p[1] <= p[0] + 1e-9));

@@ -7,6 +7,15 @@ use crate::error::Error;
 use crate::error::Result;
 use crate::tf::TransferFunction;
 
+/// Checks a series order against [`MAX_SERIES_ORDER`](crate::limits::MAX_SERIES_ORDER).
+fn check_order(order: usize) -> Result<()> {
+    crate::error::check_limit(
+        "order of the Maclaurin series",
+        order as f64,
+        crate::limits::MAX_SERIES_ORDER as f64,
+    )
+}
+
 /// `c_k = (sign td)^k / k!` for `k = 0 … order`, highest power first.
 fn series_coeffs(td: f64, order: usize, sign: f64) -> Vec<f64> {
     // c_k = (sign td)^k / k!, highest power first
@@ -26,8 +35,9 @@ fn series_coeffs(td: f64, order: usize, sign: f64) -> Vec<f64> {
 /// [`Error::Improper`] for `order ≥ 1`).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for a negative or non-finite `td`; [`Error::NonFinite`] if a
-/// coefficient overflows.
+/// [`Error::InvalidParameter`] for a negative or non-finite `td`; [`Error::TooLarge`] for an
+/// order beyond [`MAX_SERIES_ORDER`](crate::limits::MAX_SERIES_ORDER) (refused before any
+/// allocation); [`Error::NonFinite`] if a coefficient overflows.
 ///
 /// ```
 /// let p = dynsys::delay::maclaurin(2.0, 2)?;               // 1 − 2 s + 2 s²  (4-222)
@@ -37,6 +47,7 @@ fn series_coeffs(td: f64, order: usize, sign: f64) -> Vec<f64> {
 /// ```
 pub fn maclaurin(td: f64, order: usize) -> Result<TransferFunction> {
     check_delay("delay Td", td)?;
+    check_order(order)?;
     if td == 0.0 {
         return Ok(TransferFunction::gain(1.0));
     }
@@ -59,6 +70,7 @@ pub fn maclaurin(td: f64, order: usize) -> Result<TransferFunction> {
 /// ```
 pub fn maclaurin_reciprocal(td: f64, order: usize) -> Result<TransferFunction> {
     check_delay("delay Td", td)?;
+    check_order(order)?;
     if td == 0.0 {
         return Ok(TransferFunction::gain(1.0));
     }

@@ -175,10 +175,16 @@ impl DelayedSystem {
     /// A pure delay `y(t) = u(t − td)` on each of `channels` signals.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a negative or non-finite delay.
+    /// [`Error::InvalidParameter`] for a negative or non-finite delay; [`Error::TooLarge`]
+    /// when its core's `(2 channels)²` entries exceed
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES).
     pub fn pure_delay(td: f64, channels: usize) -> Result<DelayedSystem> {
         check_non_negative("delay Td", td)?;
         let k = channels;
+        crate::limits::check_storage(
+            &format!("entries of the core of a pure delay on {k} channels ((2k)²)"),
+            4.0 * k as f64 * k as f64,
+        )?;
         let mut d = DMatrix::zeros(2 * k, 2 * k);
         for i in 0..k {
             d[(i, k + i)] = 1.0; // y = w

@@ -396,8 +396,21 @@ pub fn linearize_trajectory<D: Dynamics + ?Sized, I: Input + ?Sized>(
     x0: &[f64],
     t_end: f64,
 ) -> Result<TrajectoryLinearization> {
-    let nominal = sim.forced_response(model, nominal_input, x0, t_end)?;
     let grid = sim.grid(0.0, t_end)?;
+    // what the linearisation stores: per sample A, B, C, D and the step Jacobians
+    let (n, m, p) = (
+        model.n_states() as f64,
+        model.n_inputs() as f64,
+        model.n_outputs() as f64,
+    );
+    crate::limits::check_storage(
+        &format!(
+            "matrices of the trajectory linearisation ({} samples)",
+            grid.n_steps + 1
+        ),
+        (grid.n_steps as f64 + 1.0) * (2.0 * n * n + 2.0 * n * m + p * n + p * m + m),
+    )?;
+    let nominal = sim.forced_response(model, nominal_input, x0, t_end)?;
     let h = grid.dt();
     let (n, m) = (model.n_states(), model.n_inputs());
     let ns = nominal.n_samples();

@@ -356,7 +356,7 @@ fn transport_lag_is_distance_over_speed() {
 
 fn allpass_defect(g: &StateSpace, td: f64) -> f64 {
     let mut worst: f64 = 0.0;
-    for x in dynsys::analysis::logspace(-2.0, 2.0, 41) {
+    for x in dynsys::analysis::logspace(-2.0, 2.0, 41).unwrap() {
         let v = g.eval(Complex64::new(0.0, x / td))[(0, 0)];
         worst = worst.max((v.norm() - 1.0).abs());
     }
