@@ -21,6 +21,15 @@ pub trait Input {
     /// Writes `u(t)` into `u`, whose length the simulator makes `self.n_inputs()`. The
     /// signals of this module write what fits into a slice of another length and never panic.
     fn eval(&self, t: f64, u: &mut [f64]);
+    /// Checks that the signal is well formed; a run calls it before any step (the default
+    /// accepts every signal; [`OnInput`] refuses an index beyond its inputs, which would drop
+    /// the signal silently).
+    ///
+    /// # Errors
+    /// [`Error::IndexOutOfRange`] for an [`OnInput`] whose `index` is not below `n`.
+    fn check(&self) -> Result<()> {
+        Ok(())
+    }
 }
 
 impl<F: Fn(f64) -> f64> Input for F {
@@ -337,6 +346,9 @@ impl Input for Inputs {
     fn n_inputs(&self) -> usize {
         self.parts.iter().map(|p| p.n_inputs()).sum()
     }
+    fn check(&self) -> Result<()> {
+        self.parts.iter().try_for_each(|p| p.check())
+    }
     fn eval(&self, t: f64, u: &mut [f64]) {
         let mut at = 0;
         for p in &self.parts {
@@ -353,6 +365,10 @@ impl<A: Input, B: Input> Input for (A, B) {
     fn n_inputs(&self) -> usize {
         self.0.n_inputs() + self.1.n_inputs()
     }
+    fn check(&self) -> Result<()> {
+        self.0.check()?;
+        self.1.check()
+    }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
         let (a, b) = u.split_at_mut(self.0.n_inputs().min(u.len()));
@@ -364,6 +380,11 @@ impl<A: Input, B: Input> Input for (A, B) {
 impl<A: Input, B: Input, C: Input> Input for (A, B, C) {
     fn n_inputs(&self) -> usize {
         self.0.n_inputs() + self.1.n_inputs() + self.2.n_inputs()
+    }
+    fn check(&self) -> Result<()> {
+        self.0.check()?;
+        self.1.check()?;
+        self.2.check()
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {
@@ -411,6 +432,15 @@ pub struct OnInput<I: Input> {
 impl<I: Input> Input for OnInput<I> {
     fn n_inputs(&self) -> usize {
         self.n
+    }
+    fn check(&self) -> Result<()> {
+        crate::error::check_index("input of OnInput", self.index, self.n)?;
+        crate::error::check_length(
+            "values of the signal of OnInput (it drives one input)",
+            self.signal.n_inputs(),
+            1,
+        )?;
+        self.signal.check()
     }
     #[inline(always)]
     fn eval(&self, t: f64, u: &mut [f64]) {

@@ -45,10 +45,16 @@ pub trait Dynamics {
     }
     /// Writes `f(t, x, u)` into `dx`. Slices have exactly the lengths above.
     fn derivatives<T: Scalar>(&self, t: f64, x: &[T], u: &[T], dx: &mut [T]);
-    /// Writes `g(t, x, u)` into `y`; the default copies the state.
+    /// Writes `g(t, x, u)` into `y`; the default copies the state. A model with more outputs
+    /// than states must implement it: the default writes NaN into the outputs beyond the
+    /// states, and a run ends with an error naming the output.
     fn outputs<T: Scalar>(&self, t: f64, x: &[T], u: &[T], y: &mut [T]) {
         let _ = (t, u);
-        y.copy_from_slice(&x[..y.len()]);
+        let k = x.len().min(y.len());
+        y[..k].copy_from_slice(&x[..k]);
+        for v in &mut y[k..] {
+            *v = T::from(f64::NAN);
+        }
     }
 }
 
@@ -117,12 +123,22 @@ pub struct Rk4Work<T = f64> {
 }
 
 impl<T: Scalar> Rk4Work<T> {
-    /// Scratch space for models with `n` states.
+    /// Scratch space for models with `n` states (5 n values). A size beyond
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES), or one the machine cannot
+    /// allocate, gives an empty work space that [`Rk4::step`](super::Rk4::step) refuses with
+    /// an error (no panic, no abort).
     pub fn new(n: usize) -> Rk4Work<T> {
-        Rk4Work {
-            k: vec![T::from(0.0); 5 * n],
-            n,
-        }
+        let k = n
+            .checked_mul(5)
+            .filter(|&len| len <= crate::limits::MAX_STORED_VALUES)
+            .and_then(|len| {
+                let mut v = Vec::new();
+                v.try_reserve_exact(len).ok()?;
+                v.resize(len, T::from(0.0));
+                Some(v)
+            })
+            .unwrap_or_default();
+        Rk4Work { k, n }
     }
     /// The number of states it was made for.
     pub fn n_states(&self) -> usize {

@@ -141,14 +141,17 @@ impl plumbing::Destination for Reuse<'_> {
         let mut rec = self
             .0
             .recorder(shape.n_states, shape.n_outputs, ns, every)?;
-        runner.run(&mut rec)
+        runner.run(&mut rec)?;
+        rec.check_outputs()
     }
 }
 
-/// An observer called with `(t, x, y)` at every recorded sample.
+/// An observer called with `(t, x, y)` at every recorded sample; it notes the first output
+/// sample that is not finite (the run then ends with an error).
 struct Observer<F> {
     every: usize,
     f: F,
+    bad: Option<(usize, f64, f64)>,
 }
 
 impl<F: FnMut(f64, &[f64], &[f64])> Sink for Observer<F> {
@@ -157,6 +160,11 @@ impl<F: FnMut(f64, &[f64], &[f64])> Sink for Observer<F> {
     }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
+        if self.bad.is_none()
+            && let Some(i) = y.iter().position(|v| !v.is_finite())
+        {
+            self.bad = Some((i, t, y[i]));
+        }
         (self.f)(t, x, y)
     }
 }
@@ -164,7 +172,16 @@ impl<F: FnMut(f64, &[f64], &[f64])> Sink for Observer<F> {
 impl<F: FnMut(f64, &[f64], &[f64])> plumbing::Destination for Stream<F> {
     type Output = ();
     fn receive<R: Runner>(self, every: usize, _shape: Shape, runner: R) -> Result<()> {
-        runner.run(&mut Observer { every, f: self.0 })
+        let mut obs = Observer {
+            every,
+            f: self.0,
+            bad: None,
+        };
+        runner.run(&mut obs)?;
+        match obs.bad {
+            Some((i, t, v)) => Err(super::response::non_finite_output(i, t, v)),
+            None => Ok(()),
+        }
     }
 }
 

@@ -154,6 +154,8 @@ pub(crate) struct Recorder<'a> {
     ns: usize,
     j: usize,
     every: usize,
+    /// an output sample was not finite
+    bad_output: bool,
 }
 
 impl Sink for Recorder<'_> {
@@ -170,10 +172,52 @@ impl Sink for Recorder<'_> {
         for (i, v) in x.iter().enumerate() {
             self.x[i * ns + j] = *v;
         }
+        let mut bad = false;
         for (i, v) in y.iter().enumerate() {
             self.y[i * ns + j] = *v;
+            bad |= v.to_bits() & EXPONENT == EXPONENT;
         }
+        self.bad_output |= bad;
         self.j = j + 1;
+    }
+}
+
+/// The exponent bits of an f64: all set for NaN and ±∞.
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+
+impl Recorder<'_> {
+    /// After the run: the first output that was not finite, as an error naming its index
+    /// and time (a NaN input through D, a NaN or overflowing user `outputs`).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for the first non-finite output sample.
+    pub(crate) fn check_outputs(&self) -> Result<()> {
+        if !self.bad_output {
+            return Ok(());
+        }
+        let ns = self.ns;
+        for j in 0..self.j {
+            for i in 0..self.y.len() / ns.max(1) {
+                let v = self.y[i * ns + j];
+                if !v.is_finite() {
+                    return Err(non_finite_output(i, self.t[j], v));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The error of a non-finite output `i` at time `t`.
+pub(crate) fn non_finite_output(i: usize, t: f64, value: f64) -> Error {
+    Error::NonFinite {
+        what: format!(
+            "output {i} of the run at t = {} (a non-finite input through D, or the model's \
+             outputs; a Dynamics model with more outputs than states must implement outputs)",
+            crate::error::num(t)
+        ),
+        index: i,
+        value,
     }
 }
 
@@ -218,6 +262,7 @@ impl Response {
             ns,
             j: 0,
             every,
+            bad_output: false,
         })
     }
 

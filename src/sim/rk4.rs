@@ -95,7 +95,10 @@ impl Rk4 {
     ///
     /// # Errors
     /// [`Error::LengthMismatch`] if the input or `x0` do not fit the system (checked before
-    /// the loop); [`Error::NonFinite`] for a non-finite `x0`; [`Error::UnstableStep`] for a
+    /// the loop); [`Error::NonFinite`] for a non-finite `x0`, for an input that is not finite
+    /// (at t = 0, or at a step that then diverged) and for an output that is not finite (a
+    /// non-finite input through D, a model's `outputs`); [`Error::IndexOutOfRange`] for an
+    /// [`OnInput`] beyond its inputs; [`Error::UnstableStep`] for a
     /// step beyond RK4's stability region; [`Error::TooLarge`] for more steps than
     /// [`MAX_STEPS`](crate::limits::MAX_STEPS) or more values to store than
     /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES); [`Error::Diverged`] if the
@@ -129,8 +132,10 @@ impl Rk4 {
     {
         let Dims { n, m, p } = system.dims();
         check_dims(n, m, input.n_inputs(), x0)?;
+        input.check()?;
         record.check()?;
         let grid = self.grid(0.0, t_end)?;
+        check_input_at(input, m, 0.0)?;
         if grid.n_steps > 0 {
             // RK4's stability region against the modes at the start (sim::stability)
             system.check_step(grid.dt(), x0, input)?;
@@ -140,15 +145,17 @@ impl Rk4 {
             n_outputs: p,
             grid,
         };
-        record.receive(
-            shape,
-            Job {
-                system,
-                input,
-                x0,
-                grid,
-            },
-        )
+        record
+            .receive(
+                shape,
+                Job {
+                    system,
+                    input,
+                    x0,
+                    grid,
+                },
+            )
+            .map_err(|e| blame_the_input(e, input, m, &grid))
     }
 
     /// The largest step at which RK4 keeps every decaying and marginal mode of `system` stable,
@@ -345,6 +352,14 @@ impl Rk4 {
                 });
             }
         }
+        if work.k.len() < 5 * n {
+            return Err(Error::TooLarge {
+                what: "work space of Rk4Work::new(n) (5 n values: it could not be allocated)"
+                    .into(),
+                requested: 5.0 * n as f64,
+                limit: crate::limits::MAX_STORED_VALUES as f64,
+            });
+        }
         let mut s = Stages::split(&mut work.k, n);
         stages(
             |t, x, u, dx| model.derivatives(t, x, u, dx),
@@ -359,6 +374,43 @@ impl Rk4 {
         apply(x, h, &s);
         Ok(())
     }
+}
+
+/// Checks that the input is finite at `t`.
+fn check_input_at<I: Input + ?Sized>(input: &I, m: usize, t: f64) -> Result<()> {
+    let mut u = [0.0; 8];
+    let mut heap;
+    let u: &mut [f64] = if m <= u.len() {
+        &mut u[..m]
+    } else {
+        heap = vec![0.0; m];
+        &mut heap
+    };
+    input.eval(t, u);
+    match u.iter().position(|v| !v.is_finite()) {
+        Some(j) => Err(Error::NonFinite {
+            what: format!("input signal at t = {} (input {j})", crate::error::num(t)),
+            index: j,
+            value: u[j],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A run that diverged because its input stopped being finite says so: the input is sampled
+/// again at the times of the step that diverged.
+fn blame_the_input<I: Input + ?Sized>(e: Error, input: &I, m: usize, grid: &Grid) -> Error {
+    if let Error::Diverged { step, .. } = e
+        && step > 0
+    {
+        let (t0, t1) = (grid.time(step - 1), grid.time(step));
+        for t in [t0, 0.5 * (t0 + t1), t1] {
+            if let Err(blame) = check_input_at(input, m, t) {
+                return blame;
+            }
+        }
+    }
+    e
 }
 
 /// The modes of `system` at the start of a run from `x0` under `input`.

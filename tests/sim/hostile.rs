@@ -313,3 +313,224 @@ fn a_delay_model_is_checked_at_its_inner_step() {
     ));
     assert!(Rk4::new(2e-4).unwrap().step_response(&d, 0, 0.2).is_ok());
 }
+
+// ------------------------------------------------------------------ bounded work
+
+fn lag() -> StateSpace {
+    TransferFunction::new(&[1.0], &[1.0, 1.0])
+        .unwrap()
+        .to_state_space()
+        .unwrap()
+}
+
+/// Runs `f` and checks that it returned within a second (generous for a debug build).
+fn quick<T>(what: &str, f: impl FnOnce() -> T) -> T {
+    let t = std::time::Instant::now();
+    let out = f();
+    assert!(
+        t.elapsed() < std::time::Duration::from_secs(1),
+        "{what}: {:?}",
+        t.elapsed()
+    );
+    out
+}
+
+/// `step(&g, 1e12)` with h = 1e-3 tried to allocate petabytes and aborted; `every(1e9)` over
+/// such a span ran for days. Both are refused before any work: more than 10⁹ steps.
+#[test]
+fn sizes_beyond_the_documented_limits_are_refused_at_once() {
+    use dynsys::limits::{MAX_STEPS, MAX_STORED_VALUES};
+    let sim = Rk4::new(1e-3).unwrap();
+    let g = lag();
+    for e in [
+        quick("step 1e12", || sim.step_response(&g, 0, 1e12).unwrap_err()),
+        quick("every 1e9", || {
+            sim.run(
+                &g,
+                &StepInput::unit(),
+                &[0.0],
+                1e12,
+                Record::every(1_000_000_000),
+            )
+            .unwrap_err()
+        }),
+        quick("stream", || {
+            sim.run(
+                &g,
+                &StepInput::unit(),
+                &[0.0],
+                1e12,
+                Record::all().stream(|_, _, _| {}),
+            )
+            .unwrap_err()
+        }),
+        quick("nonlinear", || {
+            sim.initial_response(&dynsys::sim::AsDynamics(&g), &[1.0], 1e12)
+                .unwrap_err()
+        }),
+    ] {
+        match e {
+            Error::TooLarge { limit, .. } => assert_eq!(limit, MAX_STEPS as f64),
+            other => panic!("{other:?}"),
+        }
+    }
+    // storage: 10⁸ steps are allowed, 10⁸ samples of 3 values are not stored
+    let e = quick("storage", || sim.step_response(&g, 0, 1e5).unwrap_err());
+    match e {
+        Error::TooLarge {
+            limit, requested, ..
+        } => {
+            assert_eq!(limit, MAX_STORED_VALUES as f64);
+            assert_eq!(requested, 3.0 * (1e8 + 1.0));
+        }
+        other => panic!("{other:?}"),
+    }
+    // ... unless they are decimated or streamed
+    let r = quick("decimated", || {
+        Rk4::new(1e-2)
+            .unwrap()
+            .run(&g, &StepInput::unit(), &[0.0], 100.0, Record::every(1_000))
+            .unwrap()
+    });
+    assert_eq!(r.n_samples(), 11);
+    // the message reads: counts as counts, the step in scientific notation
+    let e = sim.step_response(&g, 0, 1e12).unwrap_err().to_string();
+    assert!(
+        e.contains("1000000000000000") && e.contains("h = 0.001"),
+        "{e}"
+    );
+    assert!(!e.contains("000000000000000000000"), "{e}");
+    // a work space too large for memory is an error at its use, not an abort
+    let mut w = dynsys::sim::Rk4Work::<f64>::new(usize::MAX);
+    let e = Rk4::step(
+        &dynsys::sim::AsDynamics(&g),
+        0.0,
+        0.1,
+        &mut [0.0],
+        &[1.0],
+        &[1.0],
+        &[1.0],
+        &mut w,
+    );
+    assert!(e.is_err());
+    // logspace and maclaurin of absurd sizes
+    assert!(matches!(
+        quick("logspace", || logspace(0.0, 1.0, usize::MAX)),
+        Err(Error::TooLarge { .. })
+    ));
+    assert!(matches!(
+        quick("maclaurin", || dynsys::delay::maclaurin(1.0, usize::MAX)),
+        Err(Error::TooLarge { .. })
+    ));
+    assert!(logspace(f64::NAN, 1.0, 3).is_err());
+    assert!(logspace(0.0, 400.0, 3).is_err());
+}
+
+/// `Rk4::new(1e13)` then a 1 s run took 0 steps and returned t = 0 only.
+#[test]
+fn a_step_longer_than_the_run_is_one_step() {
+    let r = Rk4::new(1e13)
+        .unwrap()
+        .step_response(&dynsys::sim::AsDynamics(&lag()), 0, 1.0);
+    // one step of 1 s of 1/(s+1): stable (hλ = −1), the RK4 value of the step response
+    let r = r.unwrap();
+    assert_eq!(r.times(), &[0.0, 1.0]);
+    let rk4 = 1.0 - (1.0 - 1.0 + 0.5 - 1.0 / 6.0 + 1.0 / 24.0);
+    assert!((r.output(0)[1] - rk4).abs() < 1e-15, "{}", r.output(0)[1]);
+}
+
+// ------------------------------------------------------------------ non-finite signals
+
+/// `OnInput { index: 3, n: 1 }` dropped the signal silently.
+#[test]
+fn on_input_beyond_its_inputs_is_an_error() {
+    let u = OnInput {
+        signal: StepInput::unit(),
+        index: 3,
+        n: 1,
+    };
+    let e = Rk4::new(0.1)
+        .unwrap()
+        .run(&lag(), &u, &[0.0], 1.0, Record::all())
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::IndexOutOfRange {
+                index: 3,
+                len: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+/// A NaN input was reported as "diverged" (or flowed into an `Ok` response through D); a NaN
+/// user output flowed into an `Ok` response.
+#[test]
+fn non_finite_inputs_and_outputs_are_named() {
+    let sim = Rk4::new(0.1).unwrap();
+    let e = sim
+        .run(&lag(), &|_t: f64| f64::NAN, &[0.0], 1.0, Record::all())
+        .unwrap_err();
+    assert!(
+        matches!(e, Error::NonFinite { .. }) && e.to_string().contains("input"),
+        "{e}"
+    );
+    // NaN from t = 0.5 on: the step that diverges names the input and its time
+    let late = |t: f64| if t >= 0.5 { f64::NAN } else { 1.0 };
+    let e = sim
+        .run(&lag(), &late, &[0.0], 1.0, Record::all())
+        .unwrap_err();
+    assert!(e.to_string().contains("input signal at t = 0.5"), "{e}");
+    // through D only (a static gain, no state to diverge): the output is not finite
+    let d_only = StateSpace::from_gain(nalgebra::dmatrix![1.0, 2.0]).unwrap();
+    let u = dynsys::sim::FnInputs::new(2, |t, u: &mut [f64]| {
+        u[0] = if t > 0.3 { f64::INFINITY } else { 0.0 };
+        u[1] = 1.0;
+    });
+    for e in [
+        sim.run(&d_only, &u, &[], 1.0, Record::all()).unwrap_err(),
+        sim.run(&d_only, &u, &[], 1.0, Record::all().stream(|_, _, _| {}))
+            .unwrap_err(),
+    ] {
+        assert!(e.to_string().contains("output 0"), "{e}");
+    }
+    // a model whose outputs are NaN
+    struct NanOut;
+    impl Dynamics for NanOut {
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn n_inputs(&self) -> usize {
+            0
+        }
+        fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+            dx[0] = -x[0];
+        }
+        fn outputs<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], y: &mut [T]) {
+            y[0] = x[0].ln();
+        }
+    }
+    let e = sim.initial_response(&NanOut, &[-1.0], 1.0).unwrap_err();
+    assert!(matches!(e, Error::NonFinite { index: 0, .. }), "{e}");
+    // more outputs than states with the default outputs panicked
+    struct Wide;
+    impl Dynamics for Wide {
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn n_inputs(&self) -> usize {
+            0
+        }
+        fn n_outputs(&self) -> usize {
+            3
+        }
+        fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+            dx[0] = -x[0];
+        }
+    }
+    let e = sim.initial_response(&Wide, &[1.0], 1.0).unwrap_err();
+    assert!(e.to_string().contains("must implement outputs"), "{e}");
+}
