@@ -1,6 +1,7 @@
 //! Characterisation of LTI models: natural frequency and damping of every pole (`damp`),
 //! time constants of first-order factors, steady-state gains, and frequency-response helpers
-//! (Bode data).
+//! (Bode data) — each read in the model's time domain (discrete poles through the `s`-plane
+//! pole `ln z / Ts` they sample, as python-control's `damp`; the steady state at `z = 1`).
 
 use nalgebra::{DMatrix, FullPivLU};
 use num_complex::Complex64;
@@ -8,11 +9,14 @@ use num_complex::Complex64;
 use crate::error::{Error, Result};
 use crate::linalg::condition::well_conditioned;
 use crate::linalg::phase::unwrap;
+use crate::lti::TimeDomain;
 use crate::poly::Poly;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
-/// Natural frequency, damping ratio and time constant of one pole.
+/// Natural frequency, damping ratio and time constant of one pole. For a discrete-time pole
+/// `z` they are those of the continuous-time pole `s = ln z / Ts` that `z = e^{s Ts}` samples
+/// (principal logarithm, as python-control's `damp`); `pole` is then `z`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PoleInfo {
@@ -56,6 +60,61 @@ pub fn damp(poles: &[Complex64]) -> Vec<PoleInfo> {
             }
         })
         .collect()
+}
+
+/// `ω_n`, `ζ` and `τ` of every discrete-time pole `z` with sample time `ts`, through
+/// `s = ln z / Ts` (python-control's `damp` for discrete systems); `pole` keeps `z`.
+///
+/// A pole at `z = 0` (a pure delay, infinitely fast) gives `ω_n = ∞`, `ζ` NaN and `τ = 0`; a
+/// pole at `z = 1` (an integrator) `ω_n = 0` and `ζ` NaN; a negative real pole the Nyquist
+/// frequency `π / Ts` as its imaginary part.
+///
+/// ```
+/// use dynsys::analysis::damp_discrete;
+/// use dynsys::prelude::*;
+/// // the pair s = −1 ± 2j (ζ = 1/√5, ω_n = √5) sampled at Ts = 0.1 s: z = e^{s Ts}
+/// let ts = 0.1;
+/// let z = (Complex64::new(-1.0, 2.0) * ts).exp();
+/// let info = damp_discrete(&[z, z.conj()], ts);
+/// assert!((info[0].wn - 5f64.sqrt()).abs() < 1e-14);
+/// assert!((info[1].zeta - 1.0 / 5f64.sqrt()).abs() < 1e-14);
+/// assert!((info[0].time_constant - 1.0).abs() < 1e-14);
+/// ```
+pub fn damp_discrete(poles: &[Complex64], ts: f64) -> Vec<PoleInfo> {
+    poles
+        .iter()
+        .map(|&z| {
+            let s = z.ln() / ts;
+            PoleInfo {
+                pole: z,
+                ..damp(&[s])[0]
+            }
+        })
+        .collect()
+}
+
+/// [`damp`] or [`damp_discrete`], as the domain says.
+fn damp_in(poles: &[Complex64], domain: TimeDomain) -> Vec<PoleInfo> {
+    match domain {
+        TimeDomain::Continuous => damp(poles),
+        TimeDomain::Discrete { ts } => damp_discrete(poles, ts),
+    }
+}
+
+/// [`time_constants`] of the poles in `domain`: in discrete time those of the real poles
+/// `0 < z`, `z ≠ 1` (`τ = −Ts / ln z`), the poles `ln z / Ts` they sample.
+fn time_constants_in(poles: &[Complex64], domain: TimeDomain) -> Vec<f64> {
+    match domain {
+        TimeDomain::Continuous => time_constants(poles),
+        TimeDomain::Discrete { ts } => {
+            let s: Vec<Complex64> = poles
+                .iter()
+                .filter(|z| z.im == 0.0 && z.re > 0.0)
+                .map(|z| Complex64::new(z.re.ln() / ts, 0.0))
+                .collect();
+            time_constants(&s)
+        }
+    }
 }
 
 /// `ω_n` and `ζ` of the quadratic `a s² + b s + c = a (s² + 2ζω_n s + ω_n²)`, whatever its
@@ -141,15 +200,16 @@ pub fn bode_from_response(w: &[f64], g: &[Complex64]) -> Bode {
 }
 
 impl TransferFunction {
-    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]).
+    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]; in discrete time [`damp_discrete`]).
     ///
     /// # Errors
     /// As [`TransferFunction::poles`].
     pub fn damp(&self) -> Result<Vec<PoleInfo>> {
-        Ok(damp(&self.poles()?))
+        Ok(damp_in(&self.poles()?, self.domain()))
     }
 
-    /// Time constants of the real non-zero poles ([`time_constants`]).
+    /// Time constants of the real non-zero poles ([`time_constants`]; in discrete time those
+    /// of the real poles `0 < z ≠ 1`, `−Ts / ln z`).
     ///
     /// ```
     /// use dynsys::prelude::*;
@@ -162,7 +222,20 @@ impl TransferFunction {
     /// # Errors
     /// As [`TransferFunction::poles`].
     pub fn time_constants(&self) -> Result<Vec<f64>> {
-        Ok(time_constants(&self.poles()?))
+        Ok(time_constants_in(&self.poles()?, self.domain()))
+    }
+
+    /// True if every pole has a negative real part (continuous time) or lies strictly inside
+    /// the unit circle (discrete time).
+    ///
+    /// # Errors
+    /// As [`TransferFunction::poles`].
+    pub fn is_stable(&self) -> Result<bool> {
+        let poles = self.poles()?;
+        Ok(match self.domain() {
+            TimeDomain::Continuous => poles.iter().all(|p| p.re < 0.0),
+            TimeDomain::Discrete { .. } => poles.iter().all(|p| p.norm() < 1.0),
+        })
     }
 
     /// Bode data at `w`.
@@ -172,11 +245,13 @@ impl TransferFunction {
 }
 
 impl StateSpace {
-    /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m).
+    /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m) — in discrete time `C (I − A)⁻¹ B + D`,
+    /// the gain at `z = 1`.
     ///
-    /// Where A is singular, each entry is the limit `s → 0+` of its transfer function (as
-    /// [`TransferFunction::dc_gain`]): ±∞ where an integrator reaches the output, finite where
-    /// it does not (the dc motor's speed has a finite gain although its A is singular).
+    /// Where A (in discrete time `I − A`) is singular, each entry is the limit `s → 0+`
+    /// (`z → 1+`) of its transfer function (as [`TransferFunction::dc_gain`]): ±∞ where an
+    /// integrator reaches the output, finite where it does not (the dc motor's speed has a
+    /// finite gain although its A is singular).
     ///
     /// # Errors
     /// As [`transfer_function`](Self::transfer_function), used for singular A.
@@ -185,7 +260,12 @@ impl StateSpace {
         if n == 0 {
             return Ok(self.d().clone());
         }
-        let lu = FullPivLU::new(self.a().clone());
+        // G(0) = D − C A⁻¹ B; G(1) = D − C (A − I)⁻¹ B
+        let shifted = match self.domain() {
+            TimeDomain::Continuous => self.a().clone(),
+            TimeDomain::Discrete { .. } => self.a() - DMatrix::<f64>::identity(n, n),
+        };
+        let lu = FullPivLU::new(shifted);
         if well_conditioned(&lu)
             && let Some(x) = lu.solve(self.b())
         {
@@ -200,20 +280,21 @@ impl StateSpace {
         Ok(g)
     }
 
-    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]).
+    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]; in discrete time [`damp_discrete`]).
     ///
     /// # Errors
     /// As [`StateSpace::poles`].
     pub fn damp(&self) -> Result<Vec<PoleInfo>> {
-        Ok(damp(&self.poles()?))
+        Ok(damp_in(&self.poles()?, self.domain()))
     }
 
-    /// Time constants of the real non-zero poles ([`time_constants`]).
+    /// Time constants of the real non-zero poles ([`time_constants`]; in discrete time those
+    /// of the real poles `0 < z ≠ 1`, `−Ts / ln z`).
     ///
     /// # Errors
     /// As [`StateSpace::poles`].
     pub fn time_constants(&self) -> Result<Vec<f64>> {
-        Ok(time_constants(&self.poles()?))
+        Ok(time_constants_in(&self.poles()?, self.domain()))
     }
 }
 

@@ -40,7 +40,7 @@ use nalgebra::DMatrix;
 
 use crate::delay::DelayedSystem;
 use crate::error::{Error, Result, check_finite};
-use crate::interconnect::{Wiring, append, close};
+use crate::interconnect::{Wiring, append, close, common_domain};
 use crate::sfg::SignalFlowGraph;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
@@ -418,7 +418,9 @@ enum Driver {
 ///   drives, or an external input is read by no block and is no requested output (a typo);
 /// * [`Error::AlgebraicLoop`] if `I − D_d M` is singular: a loop of direct feedthroughs
 ///   without a unique solution; the message lists the signals on algebraic loops;
-/// * [`Error::Invalid`] for an empty name.
+/// * [`Error::Invalid`] for an empty name;
+/// * [`Error::TimeDomainMismatch`] naming two blocks of different time domains (continuous
+///   and discrete, or two sample times; static gains such as [`Block::sum`] join either).
 ///
 /// Size mismatches between a block's model and its names are caught by [`Block::new`]
 /// ([`Error::DimensionMismatch`]).
@@ -502,7 +504,11 @@ fn connect_core(blocks: &[Block], inputs: &[&str], outputs: &[&str]) -> Result<S
     let pb = signal_names.len();
     let me = inputs.len();
     let po = outputs.len();
-    let stacked = append(&blocks.iter().map(|b| &b.sys).collect::<Vec<_>>())?;
+    let systems: Vec<&StateSpace> = blocks.iter().map(|b| &b.sys).collect();
+    common_domain(&systems, |k| {
+        format!("connect: block {k} (outputs {:?})", blocks[k].outputs)
+    })?;
+    let stacked = append(&systems)?;
     let mut w = Wiring::zeros(mb, pb, me + q, po + q);
     let mut used = vec![false; me];
     let (mut uo, mut yo, mut c) = (0, 0, 0);

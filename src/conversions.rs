@@ -15,7 +15,8 @@ use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
 impl TransferFunction {
-    /// A state-space realisation in controllable canonical form.
+    /// A state-space realisation in controllable canonical form, in the transfer function's
+    /// time domain.
     ///
     /// With `D(s) = s^n + a1 s^{n−1} + … + an` (after dividing by the leading coefficient) and
     /// `N(s) = b0 s^n + … + bn`: `A` has `−a1 … −an` in its first row and ones on the
@@ -68,7 +69,7 @@ impl TransferFunction {
             bm[(0, 0)] = 1.0;
         }
         let dm = DMatrix::from_element(1, 1, b0);
-        StateSpace::new(am, bm, cm, dm)
+        Ok(StateSpace::new(am, bm, cm, dm)?.in_domain(self.domain()))
     }
 }
 
@@ -108,7 +109,7 @@ impl StateSpace {
         let n = self.n_states();
         let d = self.d()[(output, input)];
         if n == 0 {
-            return TransferFunction::new(&[d], &[1.0]);
+            return Ok(TransferFunction::new(&[d], &[1.0])?.in_domain(self.domain()));
         }
         let b: DVector<f64> = self.b().column(input).into_owned();
         let c: RowDVector<f64> = self.c().row(output).into_owned();
@@ -128,7 +129,7 @@ impl StateSpace {
                 residual: f64::NAN,
             });
         }
-        TransferFunction::from_polys(num, den)
+        Ok(TransferFunction::from_polys(num, den)?.in_domain(self.domain()))
     }
 
     /// Every transfer function, `[output][input]`.

@@ -120,6 +120,16 @@ pub enum Error {
         /// The limit that was exceeded.
         limit: usize,
     },
+    /// Two models of different time domains (continuous and discrete, or two sample times)
+    /// were connected.
+    TimeDomainMismatch {
+        /// Where, e.g. `"series"` or `"connect: block 2"`.
+        what: String,
+        /// The first model's sample time (s); `None` for continuous time.
+        first: Option<f64>,
+        /// The second model's (or the required) sample time; `None` for continuous time.
+        second: Option<f64>,
+    },
 }
 
 impl fmt::Display for Error {
@@ -178,6 +188,23 @@ impl fmt::Display for Error {
             Error::Invalid { what } => write!(f, "{what}"),
             Error::TooComplex { what, limit } => {
                 write!(f, "too complex: more {what} than the limit of {limit}")
+            }
+            Error::TimeDomainMismatch {
+                what,
+                first,
+                second,
+            } => {
+                let domain = |ts: &Option<f64>| match ts {
+                    None => "continuous-time".to_string(),
+                    Some(ts) => format!("discrete-time (Ts = {ts} s)"),
+                };
+                write!(
+                    f,
+                    "{what}: a {} and a {} model do not mix (use c2d or d2c to bring one to \
+                     the other's domain)",
+                    domain(first),
+                    domain(second)
+                )
             }
         }
     }

@@ -15,10 +15,48 @@ use nalgebra::DMatrix;
 
 use crate::error::{Error, Result};
 use crate::linalg::condition::invert_checked;
+use crate::lti::{Operand, TimeDomain, joint_domain};
 use crate::ss::StateSpace;
 
-/// The blocks stacked block-diagonally: states, inputs and outputs block after block.
+/// The time domain all `blocks` share (a static gain joins any), `name(k)` naming block `k`
+/// in the error.
+///
+/// # Errors
+/// [`Error::TimeDomainMismatch`] naming the first block with dynamics and the first block of
+/// another domain.
+pub(crate) fn common_domain(
+    blocks: &[&StateSpace],
+    name: impl Fn(usize) -> String,
+) -> Result<TimeDomain> {
+    let mut acc = Operand {
+        domain: TimeDomain::Continuous,
+        is_static: true,
+    };
+    let mut decider = None;
+    for (k, b) in blocks.iter().enumerate() {
+        let op = b.operand();
+        let what = match decider {
+            Some(first) => format!("{} and {}", name(first), name(k)),
+            None => name(k),
+        };
+        acc = Operand {
+            domain: joint_domain(&what, acc, op)?,
+            is_static: acc.is_static && op.is_static,
+        };
+        if decider.is_none() && !op.is_static {
+            decider = Some(k);
+        }
+    }
+    Ok(acc.domain)
+}
+
+/// The blocks stacked block-diagonally: states, inputs and outputs block after block, in
+/// their common time domain.
+///
+/// # Errors
+/// [`Error::TimeDomainMismatch`] if two blocks with dynamics are of different domains.
 pub(crate) fn append(blocks: &[&StateSpace]) -> Result<StateSpace> {
+    let domain = common_domain(blocks, |k| format!("interconnection: block {k}"))?;
     let n: usize = blocks.iter().map(|b| b.n_states()).sum();
     let m: usize = blocks.iter().map(|b| b.n_inputs()).sum();
     let p: usize = blocks.iter().map(|b| b.n_outputs()).sum();
@@ -37,7 +75,7 @@ pub(crate) fn append(blocks: &[&StateSpace]) -> Result<StateSpace> {
         uo += nu;
         yo += ny;
     }
-    StateSpace::new(a, b, c, d)
+    Ok(StateSpace::new(a, b, c, d)?.in_domain(domain))
 }
 
 /// The wiring of a stacked system: `u = M y + N w`, outputs `S_y y + S_w w` (see the
@@ -89,5 +127,5 @@ pub(crate) fn close(
     let b = bd * (&w.m * &fdn + &w.n);
     let c = &w.sy * &fc;
     let d = &w.sy * &fdn + &w.sw;
-    StateSpace::new(a, b, c, d)
+    Ok(StateSpace::new(a, b, c, d)?.in_domain(stacked.domain()))
 }

@@ -73,6 +73,7 @@ pub mod analysis;
 pub mod connect;
 mod conversions;
 pub mod delay;
+pub mod discrete;
 pub mod error;
 mod interconnect;
 mod linalg;
@@ -87,7 +88,7 @@ pub mod tf;
 pub mod units;
 
 pub use error::{Error, Result};
-pub use lti::FeedbackSign;
+pub use lti::{FeedbackSign, TimeDomain};
 pub use poly::Poly;
 pub use ss::StateSpace;
 pub use tf::TransferFunction;
@@ -99,12 +100,13 @@ pub mod prelude {
     pub use crate::analysis::{PoleInfo, damp, logspace};
     pub use crate::connect::{Block, BlockDiagram, connect, connect_delayed};
     pub use crate::delay::{DelayedSystem, pade, transport_lag};
+    pub use crate::discrete::{C2d, D2c};
     pub use crate::error::Error;
     pub use crate::linearize::{
         Linearization, Ltv, Unknown, compare_linear, equilibrium, linearize, linearize_numeric,
         linearize_trajectory,
     };
-    pub use crate::lti::FeedbackSign;
+    pub use crate::lti::{FeedbackSign, TimeDomain};
     pub use crate::poly::Poly;
     pub use crate::sfg::{MasonGain, SignalFlowGraph};
     pub use crate::sim::{

@@ -12,7 +12,7 @@ use num_complex::Complex64;
 use crate::error::{Error, Result, check_finite};
 use crate::linalg::conjugate::{pair_conjugates, symmetric};
 use crate::linalg::roots;
-use crate::linalg::tolerance::REAL_ROOT;
+use crate::linalg::tolerance::{REAL_ROOT, rounding_bound};
 
 /// A real polynomial, coefficients highest power first, leading zeros trimmed.
 ///
@@ -212,6 +212,34 @@ impl Poly {
             return Poly::zero();
         }
         Poly::from_vec_unchecked(self.coeffs[..n - k].to_vec())
+    }
+
+    /// `p(w + 1)` as a polynomial in `w` (a Taylor shift by Horner's scheme), its lowest
+    /// coefficients that lie within their rounding error of zero set to exactly zero (from
+    /// the lowest up, while they do): a root at 1 becomes a root at `w = 0` that
+    /// [`zeros_at_origin`](Poly::zeros_at_origin) counts — the limits `z → 1` of discrete-time
+    /// gains need it.
+    pub(crate) fn shifted_by_one(&self) -> Poly {
+        let n = self.coeffs.len();
+        // lowest power first; repeated synthetic division by (z - 1): t[j] is the j-th Taylor
+        // coefficient at 1, bound[j] the sum of the magnitudes it was accumulated from
+        let mut c: Vec<f64> = self.coeffs.iter().rev().copied().collect();
+        let mut mag: Vec<f64> = c.iter().map(|v| v.abs()).collect();
+        for j in 0..n {
+            for i in (j..n - 1).rev() {
+                c[i] += c[i + 1];
+                mag[i] += mag[i + 1];
+            }
+        }
+        for j in 0..n.saturating_sub(1) {
+            if c[j].abs() <= rounding_bound(n, mag[j]) {
+                c[j] = 0.0;
+            } else {
+                break;
+            }
+        }
+        c.reverse();
+        Poly::from_vec_unchecked(c)
     }
 
     /// The roots, each with its multiplicity (complex conjugate pairs for complex roots).

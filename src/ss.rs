@@ -1,7 +1,9 @@
 //! `StateSpace`: the one LTI type every model of the crate builds into.
 //!
 //! `dx/dt = A x + B u`, `y = C x + D u`, dense real matrices, any number of states, inputs and
-//! outputs (the dc motor of (4-208) has two inputs, voltage and load torque).
+//! outputs (the dc motor of (4-208) has two inputs, voltage and load torque) — or, in discrete
+//! time with sample time Ts, `x[k+1] = A x[k] + B u[k]`, `y[k] = C x[k] + D u[k]` (the model
+//! knows its [`TimeDomain`]).
 
 use approx::{AbsDiffEq, RelativeEq};
 use nalgebra::DMatrix;
@@ -11,13 +13,17 @@ use crate::error::{Error, Result, check_finite, check_index};
 use crate::linalg::balance::balanced_similarity;
 use crate::linalg::condition::invert_checked;
 use crate::linalg::eigen::eigenvalues;
-use crate::lti::FeedbackSign;
+use crate::lti::{FeedbackSign, Operand, TimeDomain, joint_domain};
 
-/// A continuous-time LTI model in state-space form, MIMO, dense.
+/// An LTI model in state-space form, MIMO, dense, continuous or discrete in time.
 ///
-/// Validated once by [`StateSpace::new`]; every method may then rely on the shapes
-/// `A: n×n, B: n×m, C: p×n, D: p×m` and finite entries. A model without states (`n = 0`) is a
-/// static gain `y = D u`.
+/// Validated once by [`StateSpace::new`] (continuous time, `dx/dt = A x + B u`) or
+/// [`StateSpace::new_discrete`] (sample time Ts, `x[k+1] = A x[k] + B u[k]`); every method
+/// may then rely on the shapes `A: n×n, B: n×m, C: p×n, D: p×m`, finite entries and a valid
+/// [`TimeDomain`]. A model without states (`n = 0`) is a static gain `y = D u` (and joins
+/// models of either domain). The methods read the model in its domain: [`poles`](Self::poles)
+/// are in `s` or `z`, [`is_stable`](Self::is_stable) asks for the left half-plane or the unit
+/// disc, [`freq_response`](Self::freq_response) evaluates on `s = jω` or `z = e^{jωTs}`.
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -42,6 +48,10 @@ pub struct StateSpace {
     b: DMatrix<f64>,
     c: DMatrix<f64>,
     d: DMatrix<f64>,
+    /// continuous, or discrete with a sample time (absent in data written before it existed:
+    /// continuous)
+    #[cfg_attr(feature = "serde", serde(default))]
+    domain: TimeDomain,
 }
 
 fn shape(m: &DMatrix<f64>) -> (usize, usize) {
@@ -101,7 +111,78 @@ impl StateSpace {
                 m.transpose().as_slice(),
             )?;
         }
-        Ok(StateSpace { a, b, c, d })
+        Ok(StateSpace {
+            a,
+            b,
+            c,
+            d,
+            domain: TimeDomain::Continuous,
+        })
+    }
+
+    /// Builds the discrete-time model `x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k]` with
+    /// sample time `ts` (seconds between samples).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); [`Error::InvalidParameter`] unless `ts` is finite and positive.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// use nalgebra::dmatrix;
+    /// // a sampled first-order lag: x[k+1] = 0.9 x[k] + 0.1 u[k]
+    /// let g = StateSpace::new_discrete(dmatrix![0.9], dmatrix![0.1], dmatrix![1.0], dmatrix![0.0], 0.01)?;
+    /// assert_eq!(g.sample_time(), Some(0.01));
+    /// assert!(g.is_stable()?);                                   // |0.9| < 1
+    /// assert!((g.dc_gain()?[(0, 0)] - 1.0).abs() < 1e-15);      // at z = 1
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn new_discrete(
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        c: DMatrix<f64>,
+        d: DMatrix<f64>,
+        ts: f64,
+    ) -> Result<StateSpace> {
+        let domain = TimeDomain::discrete(ts)?;
+        Ok(StateSpace::new(a, b, c, d)?.in_domain(domain))
+    }
+
+    /// The same matrices read in `domain` — a relabelling, not a conversion (for that see
+    /// [`c2d`](Self::c2d) and [`d2c`](Self::d2c)).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a sample time that is not finite and positive.
+    pub fn with_domain(self, domain: TimeDomain) -> Result<StateSpace> {
+        Ok(self.in_domain(domain.checked()?))
+    }
+
+    /// The same model in `domain` (already validated).
+    pub(crate) fn in_domain(mut self, domain: TimeDomain) -> StateSpace {
+        self.domain = domain;
+        self
+    }
+
+    /// The time domain: continuous, or discrete with its sample time.
+    pub fn domain(&self) -> TimeDomain {
+        self.domain
+    }
+
+    /// `Some(Ts)` for a discrete-time model, `None` for a continuous-time one.
+    pub fn sample_time(&self) -> Option<f64> {
+        self.domain.sample_time()
+    }
+
+    /// True for a discrete-time model.
+    pub fn is_discrete(&self) -> bool {
+        self.domain.is_discrete()
+    }
+
+    /// This model as an operand of an interconnection.
+    pub(crate) fn operand(&self) -> Operand {
+        Operand {
+            domain: self.domain,
+            is_static: self.n_states() == 0,
+        }
     }
 
     /// A static gain `y = D u` (no states).
@@ -164,15 +245,21 @@ impl StateSpace {
         eigenvalues(&self.a)
     }
 
-    /// True if every pole has a negative real part.
+    /// True if every pole has a negative real part (continuous time) or lies strictly inside
+    /// the unit circle, `|z| < 1` (discrete time).
     ///
     /// # Errors
     /// As [`poles`](Self::poles).
     pub fn is_stable(&self) -> Result<bool> {
-        Ok(self.poles()?.iter().all(|p| p.re < 0.0))
+        let poles = self.poles()?;
+        Ok(match self.domain {
+            TimeDomain::Continuous => poles.iter().all(|p| p.re < 0.0),
+            TimeDomain::Discrete { .. } => poles.iter().all(|p| p.norm() < 1.0),
+        })
     }
 
-    /// `G(s) = C (sI − A)⁻¹ B + D` at a complex `s` (p×m). At a pole the entries are infinite.
+    /// `G(s) = C (sI − A)⁻¹ B + D` at a complex `s` (p×m) — in discrete time
+    /// `G(z) = C (zI − A)⁻¹ B + D` at a complex `z`. At a pole the entries are infinite.
     ///
     /// Evaluated on a diagonally balanced realisation (the same transfer function), so a badly
     /// scaled A — entries from 1e-2 to 1e5, as physical units give — does not cost digits in
@@ -181,12 +268,14 @@ impl StateSpace {
         self.balanced_for_eval().eval(s, &self.d)
     }
 
-    /// `G(jω)` for every ω (rad/s); the realisation is balanced once for all frequencies (see
-    /// [`eval`](Self::eval)).
+    /// `G(jω)` for every ω (rad/s) — in discrete time `G(e^{jωTs})`, meaningful up to the
+    /// Nyquist frequency `π / Ts` (beyond it the response repeats: `e^{jωTs}` is periodic in
+    /// ω, as python-control evaluates it, with a warning there). The realisation is balanced
+    /// once for all frequencies (see [`eval`](Self::eval)).
     pub fn freq_response(&self, w: &[f64]) -> Vec<DMatrix<Complex64>> {
         let bal = self.balanced_for_eval();
         w.iter()
-            .map(|&w| bal.eval(Complex64::new(0.0, w), &self.d))
+            .map(|&w| bal.eval(frequency_point(self.domain, w), &self.d))
             .collect()
     }
 
@@ -210,8 +299,11 @@ impl StateSpace {
     /// `A = [[A1, 0], [B2 C1, A2]]`, `B = [[B1], [B2 D1]]`, `C = [D2 C1, C2]`, `D = D2 D1`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if `other` has not as many inputs as `self` has outputs.
+    /// [`Error::DimensionMismatch`] if `other` has not as many inputs as `self` has outputs;
+    /// [`Error::TimeDomainMismatch`] if the two are of different time domains (a static gain
+    /// joins either).
     pub fn series(&self, other: &StateSpace) -> Result<StateSpace> {
+        let domain = joint_domain("series", self.operand(), other.operand())?;
         if other.n_inputs() != self.n_outputs() {
             return Err(mismatch(
                 "series: inputs of the second system (must equal outputs of the first)",
@@ -235,14 +327,16 @@ impl StateSpace {
         c.view_mut((0, 0), (p, n1)).copy_from(&(&other.d * &self.c));
         c.view_mut((0, n1), (p, n2)).copy_from(&other.c);
         let d = &other.d * &self.d;
-        StateSpace::new(a, b, c, d)
+        Ok(StateSpace::new(a, b, c, d)?.in_domain(domain))
     }
 
     /// Parallel connection: shared inputs, summed outputs (`G = G_self + G_other`).
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if the input or output counts differ.
+    /// [`Error::DimensionMismatch`] if the input or output counts differ;
+    /// [`Error::TimeDomainMismatch`] as [`series`](Self::series).
     pub fn parallel(&self, other: &StateSpace) -> Result<StateSpace> {
+        let domain = joint_domain("parallel", self.operand(), other.operand())?;
         if other.n_inputs() != self.n_inputs() || other.n_outputs() != self.n_outputs() {
             return Err(mismatch(
                 "parallel: the second system's (outputs, inputs) must equal the first's",
@@ -261,7 +355,7 @@ impl StateSpace {
         let mut c = DMatrix::zeros(p, n1 + n2);
         c.view_mut((0, 0), (p, n1)).copy_from(&self.c);
         c.view_mut((0, n1), (p, n2)).copy_from(&other.c);
-        StateSpace::new(a, b, c, &self.d + &other.d)
+        Ok(StateSpace::new(a, b, c, &self.d + &other.d)?.in_domain(domain))
     }
 
     /// Negative feedback of `self` (forward path G1) through `h` (feedback path G2):
@@ -282,8 +376,10 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] if `h` does not map `self`'s outputs to its inputs;
-    /// [`Error::AlgebraicLoop`] if `I − σ D2 D1` is singular.
+    /// [`Error::AlgebraicLoop`] if `I − σ D2 D1` is singular; [`Error::TimeDomainMismatch`]
+    /// as [`series`](Self::series).
     pub fn feedback_with_sign(&self, h: &StateSpace, sign: FeedbackSign) -> Result<StateSpace> {
+        let domain = joint_domain("feedback", self.operand(), h.operand())?;
         let (p1, m1) = (self.n_outputs(), self.n_inputs());
         if h.n_inputs() != p1 || h.n_outputs() != m1 {
             return Err(mismatch(
@@ -317,7 +413,7 @@ impl StateSpace {
         c.view_mut((0, 0), (p1, n1)).copy_from(&c1);
         c.view_mut((0, n1), (p1, n2)).copy_from(&(&self.d * &k2));
         let d = &self.d * &f;
-        StateSpace::new(a, b, c, d)
+        Ok(StateSpace::new(a, b, c, d)?.in_domain(domain))
     }
 
     /// The same model with outputs chosen by row indices of C and D (a selection, not a copy
@@ -331,7 +427,7 @@ impl StateSpace {
         }
         let c = self.c.select_rows(outputs);
         let d = self.d.select_rows(outputs);
-        StateSpace::new(self.a.clone(), self.b.clone(), c, d)
+        Ok(StateSpace::new(self.a.clone(), self.b.clone(), c, d)?.in_domain(self.domain))
     }
 
     /// The same model with inputs chosen by column indices of B and D.
@@ -344,7 +440,16 @@ impl StateSpace {
         }
         let b = self.b.select_columns(inputs);
         let d = self.d.select_columns(inputs);
-        StateSpace::new(self.a.clone(), b, self.c.clone(), d)
+        Ok(StateSpace::new(self.a.clone(), b, self.c.clone(), d)?.in_domain(self.domain))
+    }
+}
+
+/// The point of the complex plane where the frequency ω (rad/s) is read: `s = jω` in
+/// continuous time, `z = e^{jωTs}` in discrete time.
+pub(crate) fn frequency_point(domain: TimeDomain, w: f64) -> Complex64 {
+    match domain {
+        TimeDomain::Continuous => Complex64::new(0.0, w),
+        TimeDomain::Discrete { ts } => Complex64::from_polar(1.0, w * ts),
     }
 }
 
@@ -379,7 +484,8 @@ impl BalancedRealisation {
     }
 }
 
-/// Entrywise on the four matrices (the same shapes, every entry within `epsilon`).
+/// Entrywise on the four matrices (the same shapes, every entry within `epsilon`), and the
+/// same [`TimeDomain`].
 ///
 /// This compares **realisations**, not systems: a change of state coordinates gives the same
 /// system with other matrices. Compare systems by their frequency responses
@@ -445,6 +551,7 @@ impl StateSpace {
     ) -> bool {
         let sizes = |g: &StateSpace| (g.n_states(), g.n_inputs(), g.n_outputs());
         sizes(self) == sizes(other)
+            && self.domain.same_as(other.domain)
             && [
                 (&self.a, &other.a),
                 (&self.b, &other.b),

@@ -1,4 +1,5 @@
-//! SISO transfer functions: ratios of real polynomials in `s`.
+//! SISO transfer functions: ratios of real polynomials in `s` — or in `z` for discrete-time
+//! models (the transfer function knows its [`TimeDomain`]).
 
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -8,6 +9,7 @@ use num_complex::Complex64;
 
 use crate::error::{Error, Result};
 pub use crate::lti::FeedbackSign;
+use crate::lti::{Operand, TimeDomain, joint_domain, mismatch};
 use crate::poly::{Poly, forward_ops};
 
 /// A SISO transfer function `G(s) = N(s) / D(s)`, coefficients highest power first.
@@ -33,11 +35,43 @@ use crate::poly::{Poly, forward_ops};
 /// coefficients (as `1.0 / 0.0` gives `inf` for `f64`); every method that computes from the
 /// coefficients then returns [`Error::NonFinite`]. [`checked_div`](Self::checked_div) returns
 /// the error at once.
+///
+/// **Discrete time.** [`new_discrete`](Self::new_discrete) (or [`z`](Self::z) in expressions)
+/// makes `G(z) = N(z) / D(z)` with a sample time; poles and zeros are then in `z`,
+/// [`dc_gain`](Self::dc_gain) is `G(1)`, [`freq_response`](Self::freq_response) is read on
+/// `z = e^{jωTs}`. [`series`](Self::series), [`parallel`](Self::parallel) and
+/// [`feedback`](Self::feedback) of different domains (or sample times) are an
+/// [`Error::TimeDomainMismatch`] naming both; the operators `+ − × ÷`, which cannot return
+/// an error, give a value that remembers the mismatch: every method that computes from it
+/// then returns that error (and `eval` gives NaN). A constant transfer function (a static
+/// gain, as `2.0` in `2.0 * &g`) joins either domain.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// let z = TransferFunction::z(0.1)?;
+/// let g = 0.5 / (&z - 0.5);                        // 0.5 / (z - 0.5), Ts = 0.1 s
+/// assert_eq!(g.dc_gain(), 1.0);                    // G(1)
+/// let s = TransferFunction::s();
+/// let mixed = &g * &s;                             // continuous × discrete
+/// assert!(matches!(mixed.poles(), Err(Error::TimeDomainMismatch { .. })));
+/// assert!(g.series(&s).is_err());
+/// # Ok::<(), dynsys::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TransferFunction {
     num: Poly,
     den: Poly,
+    /// continuous, or discrete with a sample time (absent in data written before it existed:
+    /// continuous)
+    #[cfg_attr(feature = "serde", serde(default))]
+    domain: TimeDomain,
+    /// the two domains an operator mixed (the value is then unusable, see the type's docs)
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    mixed: Option<(TimeDomain, TimeDomain)>,
 }
 
 impl TransferFunction {
@@ -63,33 +97,164 @@ impl TransferFunction {
     /// [`Error::ZeroDenominator`] if `den` is zero; [`Error::NonFinite`] if a coefficient is
     /// not finite.
     pub fn from_polys(num: Poly, den: Poly) -> Result<TransferFunction> {
-        let g = TransferFunction { num, den };
+        let g = TransferFunction::continuous(num, den);
         g.check()?;
         Ok(g)
     }
 
-    /// The static gain `k` (`k / 1`).
-    pub fn gain(k: f64) -> TransferFunction {
+    /// `num / den` in `z`, both given highest power first, with sample time `ts`:
+    /// `G(z) = (b0 z^m + … + bm) / (a0 z^n + … + an)`.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); [`Error::InvalidParameter`] unless `ts` is finite and positive.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// // a moving average of two samples: (z + 1) / (2 z)
+    /// let g = TransferFunction::new_discrete(&[1.0, 1.0], &[2.0, 0.0], 0.01)?;
+    /// assert_eq!(g.dc_gain(), 1.0);
+    /// let nyquist = g.freq_response(&[std::f64::consts::PI / 0.01])[0];
+    /// assert!(nyquist.norm() < 1e-15);                        // zero at z = -1
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn new_discrete(num: &[f64], den: &[f64], ts: f64) -> Result<TransferFunction> {
+        let domain = TimeDomain::discrete(ts)?;
+        Ok(TransferFunction::new(num, den)?.in_domain(domain))
+    }
+
+    /// The same coefficients read in `domain` — a relabelling, not a conversion (for that see
+    /// [`c2d`](Self::c2d) and [`d2c`](Self::d2c)).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a sample time that is not finite and positive.
+    pub fn with_domain(self, domain: TimeDomain) -> Result<TransferFunction> {
+        Ok(self.in_domain(domain.checked()?))
+    }
+
+    /// The same transfer function in `domain` (already validated).
+    pub(crate) fn in_domain(mut self, domain: TimeDomain) -> TransferFunction {
+        self.domain = domain;
+        self
+    }
+
+    /// A continuous-time `num / den` (not validated).
+    fn continuous(num: Poly, den: Poly) -> TransferFunction {
         TransferFunction {
-            num: Poly::constant(k),
-            den: Poly::constant(1.0),
+            num,
+            den,
+            domain: TimeDomain::Continuous,
+            mixed: None,
         }
+    }
+
+    /// The time domain: continuous (`s`), or discrete (`z`) with its sample time. (A value an
+    /// operator made from two domains reports its left operand's; see the type's docs.)
+    pub fn domain(&self) -> TimeDomain {
+        self.domain
+    }
+
+    /// `Some(Ts)` for a transfer function in `z`, `None` for one in `s`.
+    pub fn sample_time(&self) -> Option<f64> {
+        self.domain.sample_time()
+    }
+
+    /// True for a transfer function in `z`.
+    pub fn is_discrete(&self) -> bool {
+        self.domain.is_discrete()
+    }
+
+    /// The shift `z` with sample time `ts`, for writing discrete transfer functions as
+    /// expressions (`0.5 / (&z - 0.5)`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] unless `ts` is finite and positive.
+    pub fn z(ts: f64) -> Result<TransferFunction> {
+        Ok(TransferFunction::continuous(Poly::s(), Poly::constant(1.0))
+            .in_domain(TimeDomain::discrete(ts)?))
+    }
+
+    /// The delay of `k` samples `z^{-k} = 1 / z^k` with sample time `ts` — exact in discrete
+    /// time (no Padé approximation needed).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] unless `ts` is finite and positive.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// let d = TransferFunction::delay_samples(3, 0.01)?;
+    /// assert_eq!(d.poles()?.len(), 3);                        // three poles at z = 0
+    /// let w = 20.0;                                            // rad/s
+    /// let g = d.freq_response(&[w])[0];
+    /// assert!((g.arg() + 3.0 * w * 0.01).abs() < 1e-12);      // phase −k ω Ts
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn delay_samples(k: usize, ts: f64) -> Result<TransferFunction> {
+        let mut den = vec![0.0; k + 1];
+        den[0] = 1.0;
+        TransferFunction::new_discrete(&[1.0], &den, ts)
+    }
+
+    /// This transfer function as an operand of an interconnection.
+    fn operand(&self) -> Operand {
+        Operand {
+            domain: self.domain,
+            is_static: self.num.degree() == 0 && self.den.degree() == 0,
+        }
+    }
+
+    /// The domain of `self` connected with `other`, or the mismatch an operator records.
+    fn joint(&self, other: &TransferFunction) -> (TimeDomain, Option<(TimeDomain, TimeDomain)>) {
+        let mixed = self.mixed.or(other.mixed);
+        match joint_domain("", self.operand(), other.operand()) {
+            Ok(d) => (d, mixed),
+            Err(_) => (self.domain, mixed.or(Some((self.domain, other.domain)))),
+        }
+    }
+
+    /// `num / den` in the joint domain of `self` and `other` (the mismatch recorded).
+    fn combined(&self, other: &TransferFunction, num: Poly, den: Poly) -> TransferFunction {
+        let (domain, mixed) = self.joint(other);
+        TransferFunction {
+            num,
+            den,
+            domain,
+            mixed,
+        }
+    }
+
+    /// [`Error::TimeDomainMismatch`] if `self` and `other` cannot be connected in `what`, or
+    /// either remembers a mismatch.
+    fn check_joint(&self, other: &TransferFunction, what: &str) -> Result<()> {
+        self.check_domain()?;
+        other.check_domain()?;
+        joint_domain(what, self.operand(), other.operand()).map(|_| ())
+    }
+
+    /// [`Error::TimeDomainMismatch`] if an operator mixed two domains into this value.
+    fn check_domain(&self) -> Result<()> {
+        match self.mixed {
+            Some((a, b)) => Err(mismatch(
+                "transfer function made by an operator from two time domains",
+                a,
+                b,
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// The static gain `k` (`k / 1`; continuous, joins either domain).
+    pub fn gain(k: f64) -> TransferFunction {
+        TransferFunction::continuous(Poly::constant(k), Poly::constant(1.0))
     }
 
     /// The differentiator `s`, for writing transfer functions as expressions.
     pub fn s() -> TransferFunction {
-        TransferFunction {
-            num: Poly::s(),
-            den: Poly::constant(1.0),
-        }
+        TransferFunction::continuous(Poly::s(), Poly::constant(1.0))
     }
 
     /// The integrator `1 / s`.
     pub fn integrator() -> TransferFunction {
-        TransferFunction {
-            num: Poly::constant(1.0),
-            den: Poly::s(),
-        }
+        TransferFunction::continuous(Poly::constant(1.0), Poly::s())
     }
 
     /// Numerator polynomial.
@@ -102,14 +267,17 @@ impl TransferFunction {
         &self.den
     }
 
-    /// True if every coefficient is finite and the denominator is not zero.
+    /// True if every coefficient is finite, the denominator is not zero, and no operator
+    /// mixed two time domains into the value.
     pub fn is_finite(&self) -> bool {
-        self.num.is_finite() && self.den.is_finite() && !self.den.is_zero()
+        self.num.is_finite() && self.den.is_finite() && !self.den.is_zero() && self.mixed.is_none()
     }
 
-    /// Finite coefficients and a non-zero denominator (what [`from_polys`](Self::from_polys)
-    /// validates; values made by `/` may lack them).
+    /// Finite coefficients, a non-zero denominator and one time domain (what
+    /// [`from_polys`](Self::from_polys) validates; values made by `/` or by an operator on two
+    /// domains may lack them).
     pub(crate) fn check(&self) -> Result<()> {
+        self.check_domain()?;
         crate::error::check_finite("numerator", self.num.coeffs())?;
         crate::error::check_finite("denominator", self.den.coeffs())?;
         if self.den.is_zero() {
@@ -152,18 +320,27 @@ impl TransferFunction {
         self.num.roots()
     }
 
-    /// Steady-state gain `lim_{s→0} G(s)`.
+    /// Steady-state gain `lim_{s→0} G(s)` — in discrete time `lim_{z→1} G(z)`.
     ///
-    /// Common factors `s` of numerator and denominator are taken out first, so `s / s` has gain
-    /// one. A pole at the origin gives ±∞, the sign of the limit from `s → 0+` (python-control
-    /// returns `inf` there too); NaN coefficients give NaN.
+    /// Common factors `s` (in discrete time `z − 1`) of numerator and denominator are taken
+    /// out first, so `s / s` has gain one. A pole at the origin (at `z = 1`) gives ±∞, the
+    /// sign of the limit from `s → 0+` (`z → 1+`; python-control returns `inf` there too); NaN
+    /// coefficients, and a value that mixed two time domains, give NaN.
     pub fn dc_gain(&self) -> f64 {
+        if self.mixed.is_some() {
+            return f64::NAN;
+        }
         if self.num.is_zero() {
             return 0.0;
         }
-        let k = self.num.zeros_at_origin().min(self.den.zeros_at_origin());
-        let num = self.num.shift_down(k);
-        let den = self.den.shift_down(k);
+        // in discrete time, the same limit at w = 0 of the polynomials in w = z − 1
+        let (num, den) = match self.domain {
+            TimeDomain::Continuous => (self.num.clone(), self.den.clone()),
+            TimeDomain::Discrete { .. } => (self.num.shifted_by_one(), self.den.shifted_by_one()),
+        };
+        let k = num.zeros_at_origin().min(den.zeros_at_origin());
+        let num = num.shift_down(k);
+        let den = den.shift_down(k);
         let n0 = num.coeff(0);
         let d0 = den.coeff(0);
         if d0 != 0.0 {
@@ -183,39 +360,59 @@ impl TransferFunction {
         f64::INFINITY.copysign(n0 * lowest)
     }
 
-    /// `G(s)` at a complex `s`.
+    /// `G(s)` at a complex `s` (in discrete time `G(z)` at a complex `z`); NaN for a value
+    /// that mixed two time domains.
     pub fn eval(&self, s: Complex64) -> Complex64 {
+        if self.mixed.is_some() {
+            return Complex64::new(f64::NAN, f64::NAN);
+        }
         self.num.eval_complex(s) / self.den.eval_complex(s)
     }
 
-    /// `G(jω)` for every ω (rad/s).
+    /// `G(jω)` for every ω (rad/s) — in discrete time `G(e^{jωTs})`, meaningful up to the
+    /// Nyquist frequency `π / Ts` (beyond it the response repeats).
     pub fn freq_response(&self, w: &[f64]) -> Vec<Complex64> {
         w.iter()
-            .map(|&w| self.eval(Complex64::new(0.0, w)))
+            .map(|&w| self.eval(crate::ss::frequency_point(self.domain, w)))
             .collect()
     }
 
     /// `other ∘ self`: the output of `self` drives `other`; `G = other · self`.
-    pub fn series(&self, other: &TransferFunction) -> TransferFunction {
-        TransferFunction {
-            num: &self.num * &other.num,
-            den: &self.den * &other.den,
-        }
+    ///
+    /// # Errors
+    /// [`Error::TimeDomainMismatch`] if the two are of different time domains (a constant
+    /// joins either).
+    pub fn series(&self, other: &TransferFunction) -> Result<TransferFunction> {
+        self.check_joint(other, "series")?;
+        Ok(self.series_unchecked(other))
     }
 
     /// `self + other` with the inputs shared and the outputs summed.
-    pub fn parallel(&self, other: &TransferFunction) -> TransferFunction {
-        TransferFunction {
-            num: &(&self.num * &other.den) + &(&other.num * &self.den),
-            den: &self.den * &other.den,
-        }
+    ///
+    /// # Errors
+    /// As [`series`](Self::series).
+    pub fn parallel(&self, other: &TransferFunction) -> Result<TransferFunction> {
+        self.check_joint(other, "parallel")?;
+        Ok(self.parallel_unchecked(other))
+    }
+
+    /// `other · self` (a domain mismatch recorded, see the type's docs).
+    fn series_unchecked(&self, other: &TransferFunction) -> TransferFunction {
+        self.combined(other, &self.num * &other.num, &self.den * &other.den)
+    }
+
+    /// `self + other` (a domain mismatch recorded).
+    fn parallel_unchecked(&self, other: &TransferFunction) -> TransferFunction {
+        let num = &(&self.num * &other.den) + &(&other.num * &self.den);
+        self.combined(other, num, &self.den * &other.den)
     }
 
     /// Negative feedback `G / (1 + G H)`: numerator `n1 d2`, denominator `d1 d2 + n1 n2`.
     ///
     /// # Errors
     /// [`Error::AlgebraicLoop`] if the closed-loop denominator is the zero polynomial;
-    /// [`Error::NonFinite`] for non-finite coefficients.
+    /// [`Error::NonFinite`] for non-finite coefficients; [`Error::TimeDomainMismatch`] as
+    /// [`series`](Self::series).
     pub fn feedback(&self, h: &TransferFunction) -> Result<TransferFunction> {
         self.feedback_with_sign(h, FeedbackSign::Negative)
     }
@@ -231,6 +428,7 @@ impl TransferFunction {
     ) -> Result<TransferFunction> {
         self.check()?;
         h.check()?;
+        self.check_joint(h, "feedback")?;
         let num = &self.num * &h.den;
         let dd = &self.den * &h.den;
         let nn = &self.num * &h.num;
@@ -243,7 +441,7 @@ impl TransferFunction {
                 what: "1 ∓ G H is identically zero in feedback".into(),
             });
         }
-        Ok(TransferFunction { num, den })
+        Ok(self.combined(h, num, den))
     }
 
     /// `self / other`, with an error for the zero divisor.
@@ -266,6 +464,7 @@ impl TransferFunction {
         TransferFunction {
             num: self.num.scale(k),
             den: self.den.scale(k),
+            ..self.clone()
         }
     }
 
@@ -297,14 +496,14 @@ impl From<f64> for TransferFunction {
 impl Add for &TransferFunction {
     type Output = TransferFunction;
     fn add(self, rhs: &TransferFunction) -> TransferFunction {
-        self.parallel(rhs)
+        self.parallel_unchecked(rhs)
     }
 }
 
 impl Mul for &TransferFunction {
     type Output = TransferFunction;
     fn mul(self, rhs: &TransferFunction) -> TransferFunction {
-        self.series(rhs)
+        self.series_unchecked(rhs)
     }
 }
 
@@ -323,7 +522,7 @@ impl Div for &TransferFunction {
         if den.is_zero() {
             den = Poly::from_vec_unchecked(vec![f64::NAN]);
         }
-        TransferFunction { num, den }
+        self.combined(rhs, num, den)
     }
 }
 
@@ -332,7 +531,7 @@ impl Neg for &TransferFunction {
     fn neg(self) -> TransferFunction {
         TransferFunction {
             num: -&self.num,
-            den: self.den.clone(),
+            ..self.clone()
         }
     }
 }
@@ -347,10 +546,12 @@ impl Neg for TransferFunction {
 forward_ops!(TransferFunction, gain; Add add, Sub sub, Mul mul, Div div);
 
 impl fmt::Display for TransferFunction {
-    /// A fraction on three lines, numerator and denominator centred over a bar.
+    /// A fraction on three lines, numerator and denominator centred over a bar, in `s` or
+    /// (discrete time) in `z`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = self.num.to_string();
-        let d = self.den.to_string();
+        let var = if self.is_discrete() { "z" } else { "s" };
+        let n = self.num.to_string_in(var);
+        let d = self.den.to_string_in(var);
         if d == "1" {
             return f.write_str(&n);
         }
@@ -364,8 +565,8 @@ impl fmt::Display for TransferFunction {
 }
 
 /// On normalised coefficients (monic denominators, as [`approx_eq`](TransferFunction::approx_eq)):
-/// the same degrees and every coefficient of numerator and denominator within `epsilon` of
-/// the other's. The same transfer function written with a scaled numerator and denominator
+/// the same time domain, the same degrees and every coefficient of numerator and denominator
+/// within `epsilon` of the other's. The same transfer function written with a scaled numerator and denominator
 /// compares equal.
 ///
 /// ```
@@ -385,7 +586,9 @@ impl approx::AbsDiffEq for TransferFunction {
 
     fn abs_diff_eq(&self, other: &TransferFunction, epsilon: f64) -> bool {
         let (a, b) = (self.normalized(), other.normalized());
-        a.num.abs_diff_eq(&b.num, epsilon) && a.den.abs_diff_eq(&b.den, epsilon)
+        self.domain.same_as(other.domain)
+            && a.num.abs_diff_eq(&b.num, epsilon)
+            && a.den.abs_diff_eq(&b.den, epsilon)
     }
 }
 
@@ -415,7 +618,8 @@ impl approx::RelativeEq for TransferFunction {
 
     fn relative_eq(&self, other: &TransferFunction, epsilon: f64, max_relative: f64) -> bool {
         let (a, b) = (self.normalized(), other.normalized());
-        a.num.relative_eq(&b.num, epsilon, max_relative)
+        self.domain.same_as(other.domain)
+            && a.num.relative_eq(&b.num, epsilon, max_relative)
             && a.den.relative_eq(&b.den, epsilon, max_relative)
     }
 }

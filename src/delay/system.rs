@@ -24,7 +24,7 @@ use num_complex::Complex64;
 use super::pade_state_space;
 use crate::error::{Error, Result, check_non_negative};
 use crate::interconnect::{Wiring, append, close};
-use crate::lti::FeedbackSign;
+use crate::lti::{FeedbackSign, TimeDomain};
 use crate::sim::Input;
 use crate::sim::plumbing::{Dims, RunRk4, Sink, Start};
 use crate::ss::StateSpace;
@@ -142,7 +142,9 @@ impl DelayedSystem {
     /// # Errors
     /// [`Error::DimensionMismatch`] if the core does not have `n_inputs + delays.len()` inputs
     /// and `n_outputs + delays.len()` outputs; [`Error::InvalidParameter`] naming a negative or
-    /// non-finite delay.
+    /// non-finite delay; [`Error::Invalid`] for a discrete-time core with states and delays (delays in discrete time are `z^{-k}`:
+    /// [`TransferFunction::delay_samples`]). A delay model without delays may be discrete: it
+    /// is its core.
     pub fn from_parts(
         core: StateSpace,
         n_inputs: usize,
@@ -163,6 +165,23 @@ impl DelayedSystem {
         for (i, &t) in delays.iter().enumerate() {
             check_non_negative(&format!("delay {i}"), t)?;
         }
+        if q > 0 && core.is_discrete() && core.n_states() > 0 {
+            // in discrete time a delay of k samples is z^-k, rational and exact
+            return Err(Error::Invalid {
+                what: format!(
+                    "a delay model has a continuous-time core; this one is {}: in discrete \
+                     time a delay of k samples is z^-k, exact (TransferFunction::delay_samples, \
+                     StateSpace::delay_samples)",
+                    core.domain()
+                ),
+            });
+        }
+        // delays live in continuous time; a static core joins it
+        let core = if q > 0 && core.n_states() == 0 {
+            core.in_domain(TimeDomain::Continuous)
+        } else {
+            core
+        };
         Ok(DelayedSystem {
             core,
             n_inputs,

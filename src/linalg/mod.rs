@@ -9,6 +9,7 @@
 //! | `balance` | exact power-of-two prescaling and diagonal balancing |
 //! | `condition` | singular to working precision?, checked inverse |
 //! | `eigen` | eigenvalues: structural deflation, balancing, real Schur form, snapping to 0 |
+//! | `expm` | matrix exponential (balanced scaling and squaring) and logarithm (inverse scaling and squaring) |
 //! | `conjugate` | pairing of complex-conjugate roots (the one routine) |
 //! | `roots` | polynomial roots: closed forms, companion eigenvalues, double-double Aberth |
 //! | `phase` | continuous phase: unwrapping samples, phase from factors |
@@ -18,6 +19,7 @@ pub(crate) mod condition;
 pub(crate) mod conjugate;
 pub(crate) mod dd;
 pub(crate) mod eigen;
+pub(crate) mod expm;
 pub(crate) mod phase;
 pub(crate) mod roots;
 pub(crate) mod tolerance;

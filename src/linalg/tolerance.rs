@@ -107,3 +107,21 @@ pub(crate) const ARMIJO_DECREASE: f64 = 1e-4;
 /// (about 33 halvings) without a decrease: the Newton direction is then no descent direction
 /// at rounding level either.
 pub(crate) const MIN_NEWTON_DAMPING: f64 = 1e-10;
+
+// ---------------------------------------------------------------------------------------------
+// sampled time
+
+/// Two sample times within `1e-12` (relative) of each other are the same: `3 × 0.1` and `0.3`
+/// differ by one ulp (`1e-16`), models sampled at rates a user means to be different differ by
+/// far more than `1e-12`.
+pub(crate) const SAMPLE_TIME_MATCH: f64 = 1e-12;
+
+/// The matrix logarithm takes square roots until `‖M − I‖₁ ≤ 1/4`, where the `[8/8]` Padé
+/// approximant of `log(I + X)` is exact to the unit roundoff (Higham, *Functions of Matrices*,
+/// Table 11.1: θ₈ = 0.34; 1/4 leaves a margin for the norm bound's slack).
+pub(crate) const LOG_SERIES_RADIUS: f64 = 0.25;
+
+/// The Denman–Beavers square-root iteration converges quadratically: once `‖M_k − I‖₁` is
+/// below `1e-10`, the next iterate is at rounding level (`1e-20` before rounding), so it takes
+/// one more step and stops.
+pub(crate) const SQRT_CONVERGED: f64 = 1e-10;

@@ -60,7 +60,9 @@ impl SignalFlowGraph {
     fn make_path(&self, nodes: Vec<usize>, branches: Vec<usize>, closed: bool) -> Path {
         let mut gain = TransferFunction::gain(1.0);
         for &e in &branches {
-            gain = gain.series(&self.branches[e].gain);
+            // the operator: branches of different time domains leave a gain that remembers
+            // it, and Mason's formula then returns that error
+            gain = &gain * &self.branches[e].gain;
         }
         Path {
             names: nodes.iter().map(|&i| self.names[i].clone()).collect(),

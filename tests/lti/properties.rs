@@ -307,13 +307,13 @@ proptest! {
         let (gt, ht) = (build(&g), build(&h));
         let mut want = g.poles.clone();
         want.extend(&h.poles);
-        let e = root_error(&gt.series(&ht).poles().unwrap(), &want);
+        let e = root_error(&gt.series(&ht).unwrap().poles().unwrap(), &want);
         prop_assert!(e <= 1e-8, "tf series poles: {e:e}");
         let ss = gt.to_state_space().unwrap().series(&ht.to_state_space().unwrap()).unwrap();
         let e = root_error(&ss.poles().unwrap(), &want);
         prop_assert!(e <= 1e-8, "ss series poles: {e:e}");
         // parallel has the same poles
-        let e = root_error(&gt.parallel(&ht).poles().unwrap(), &want);
+        let e = root_error(&gt.parallel(&ht).unwrap().poles().unwrap(), &want);
         prop_assert!(e <= 1e-8, "tf parallel poles: {e:e}");
     }
 

@@ -326,8 +326,8 @@ fn siso_interconnections_match_python_control() {
         let (gs, hs) = (g.to_state_space().unwrap(), h.to_state_space().unwrap());
         let w = vec_f(&case["w"]);
         let results = [
-            ("series", g.series(&h), gs.series(&hs).unwrap()),
-            ("parallel", g.parallel(&h), gs.parallel(&hs).unwrap()),
+            ("series", g.series(&h).unwrap(), gs.series(&hs).unwrap()),
+            ("parallel", g.parallel(&h).unwrap(), gs.parallel(&hs).unwrap()),
             (
                 "feedback_negative",
                 g.feedback(&h).unwrap(),

@@ -335,12 +335,16 @@ fn block_diagram_of_fig_4_83_gives_the_linearised_loop() {
     let motor =
         TransferFunction::new(&[p.k_i], &[p.r_a * p.j, p.r_a * p.b + p.k_i * p.k_b]).unwrap();
     // w = -K M (e_o + K_t w): the tachometer enters the amplifier's sum with a plus sign
-    let amp_motor = TransferFunction::gain(-p.k).series(&motor);
+    let amp_motor = TransferFunction::gain(-p.k).series(&motor).unwrap();
     let inner = amp_motor
         .feedback_with_sign(&TransferFunction::gain(p.k_t), FeedbackSign::Positive)
         .unwrap();
     let gear = TransferFunction::new(&[1.0], &[p.n, 0.0]).unwrap();
-    let forward = TransferFunction::gain(-ks).series(&inner).series(&gear);
+    let forward = TransferFunction::gain(-ks)
+        .series(&inner)
+        .unwrap()
+        .series(&gear)
+        .unwrap();
     assert!(forward.approx_eq(&st.forward_path(), 1e-12), "{forward}");
     // alpha = theta_r - theta_o: unity negative feedback (4-309)
     let closed = forward.feedback(&TransferFunction::gain(1.0)).unwrap();
