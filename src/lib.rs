@@ -110,8 +110,8 @@ pub mod prelude {
     pub use crate::poly::Poly;
     pub use crate::sfg::{MasonGain, SignalFlowGraph};
     pub use crate::sim::{
-        AsDynamics, Constant, Dynamics, FnInputs, Hold, Input, Inputs, OnInput, Pulse, Ramp,
-        Record, Response, Rk4, Sampled, Scalar, Simulate, Sine, StepInput, Zero,
+        AsDynamics, Constant, Dynamics, FnInputs, Foh, Hold, Input, Inputs, OnInput, Pulse, Ramp,
+        Record, Response, Rk4, Sampled, Scalar, Simulate, Simulator, Sine, StepInput, Zero, Zoh,
     };
     pub use crate::ss::StateSpace;
     pub use crate::tf::TransferFunction;

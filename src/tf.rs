@@ -608,7 +608,7 @@ impl approx::AbsDiffEq for TransferFunction {
 /// let g = TransferFunction::new(&[50.0], &[1.0, 62.5, 0.0])?;
 /// let back = g.to_state_space()?.transfer_function(0, 0)?;
 /// assert_relative_eq!(back, g, max_relative = 1e-14);
-/// assert!(!approx::relative_eq!(back, g.series(&TransferFunction::gain(1.01))));
+/// assert!(!approx::relative_eq!(back, g.series(&TransferFunction::gain(1.01))?));
 /// # Ok::<(), dynsys::Error>(())
 /// ```
 impl approx::RelativeEq for TransferFunction {

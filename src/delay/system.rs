@@ -557,7 +557,14 @@ impl RunRk4 for DelayedSystem {
     fn dims(&self) -> Dims {
         Dims::of(self.n_states(), self.n_inputs, self.n_outputs)
     }
+    fn sample_time(&self) -> Option<f64> {
+        self.core.sample_time()
+    }
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()> {
+        if self.core.is_discrete() {
+            // no delays (a discrete core has none): the core's own recursion
+            return self.core.run_rk4(start, sink);
+        }
         let sys = self.without_zero_delays()?;
         let parts = (&sys.core, sys.n_inputs, sys.n_outputs, &sys.delays[..]);
         crate::sim::delayed::run(parts, start.input, start.x0, start.grid, sink)

@@ -77,6 +77,38 @@ impl Grid {
         })
     }
 
+    /// The samples of a discrete-time model with sample time `ts` from `t0` up to `t_end`:
+    /// `t_k = t0 + k·Ts` for `k = 0 … n`, `n = ⌊(t_end − t0) / Ts⌋` (a quotient within `1e-12`
+    /// of an integer counting as that integer, as in [`new`](Self::new)); the last sample, at
+    /// `t0 + n·Ts`, is at or before `t_end`.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new) (with `ts` for `h`).
+    ///
+    /// ```
+    /// use dynsys::sim::Grid;
+    /// let g = Grid::sampled(0.1, 0.0, 1.05)?;
+    /// assert_eq!((g.n_steps, g.time(10)), (10, 1.0));
+    /// assert_eq!(Grid::sampled(0.1, 0.0, 1.1)?.n_steps, 11);      // 1.1 / 0.1 = 11.000000000000002
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn sampled(ts: f64, t0: f64, t_end: f64) -> Result<Grid> {
+        let g = Grid::new(ts, t0, t_end)?;
+        let q = (t_end - t0) / ts;
+        let r = q.round();
+        let n = if (q - r).abs() <= GRID_STEP_ROUNDING * r.max(1.0) {
+            r
+        } else {
+            q.floor()
+        };
+        let n_steps = (n as usize).min(g.n_steps);
+        Ok(Grid {
+            t0,
+            t_end: if n_steps == g.n_steps { t_end } else { t0 + n_steps as f64 * ts },
+            n_steps,
+        })
+    }
+
     /// Step actually taken: `(t_end − t0) / n_steps` (0 for an empty run).
     pub fn dt(&self) -> f64 {
         if self.n_steps == 0 {

@@ -54,21 +54,25 @@ pub mod batch;
 pub(crate) mod delayed;
 mod driver;
 pub mod grid;
+mod hold;
 pub mod input;
 mod kernel;
 pub mod lti;
 pub mod nonlinear;
 pub(crate) mod plumbing;
+mod recursion;
 pub mod record;
 pub mod response;
 mod rk4;
 mod scalar;
+mod simulator;
 pub mod step_info;
 mod system;
 
 #[cfg(feature = "rayon")]
 pub use batch::{BatchDestination, ReuseEach, Summary};
 pub use grid::Grid;
+pub use hold::{Foh, Zoh};
 pub use input::{
     Constant, FnInputs, Hold, Input, Inputs, OnInput, Pulse, Ramp, Sampled, Sine, StepInput, Zero,
 };
@@ -77,5 +81,6 @@ pub use nonlinear::{AsDynamics, Dynamics, Rk4Work, Scalar};
 pub use record::{Destination, NewResponse, Record, Reuse, Stream};
 pub use response::Response;
 pub use rk4::Rk4;
+pub use simulator::Simulator;
 pub use step_info::{StepInfo, StepInfoOptions};
 pub use system::Simulate;

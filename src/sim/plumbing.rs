@@ -74,4 +74,26 @@ pub trait RunRk4 {
     fn dims(&self) -> Dims;
     /// Runs with RK4 from `start` into `sink`.
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()>;
+    /// `Some(Ts)` for a discrete-time model (which runs its own recursion on the grid of its
+    /// samples, whatever the integrator), `None` for a continuous one.
+    fn sample_time(&self) -> Option<f64> {
+        None
+    }
+}
+
+/// The sealed part of [`Simulator`](super::simulator::Simulator): how one simulation method
+/// (RK4, the exact holds) runs a system of type `S`.
+pub trait Method<S: ?Sized> {
+    /// The system's sizes.
+    fn dims(&self, system: &S) -> Dims;
+    /// The grid of a run from 0 to `t_end`: the method's step for continuous models, the
+    /// model's samples for discrete ones.
+    fn grid(&self, system: &S, t_end: f64) -> Result<Grid>;
+    /// Runs from `start` (validated) into `sink`.
+    fn run_start<I: Input + ?Sized, K: Sink>(
+        &self,
+        system: &S,
+        start: Start<'_, I>,
+        sink: &mut K,
+    ) -> Result<()>;
 }

@@ -1,12 +1,13 @@
 //! [`Rk4`]: the fixed-step classic RK4 integrator and its run surface.
 
 use super::grid::Grid;
-use super::input::{Input, OnInput, StepInput, Zero};
+use super::input::Input;
 use super::kernel::{Stages, apply, stages};
 use super::nonlinear::{Dynamics, Rk4Work, Scalar};
-use super::plumbing::{Dims, Runner, Shape, Sink, Start};
+use super::plumbing::{Dims, Method, Sink, Start};
 use super::record::{Destination, Record};
 use super::response::Response;
+use super::simulator::Simulator;
 use super::system::Simulate;
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
@@ -17,9 +18,12 @@ use crate::ss::StateSpace;
 /// ([`Record`]: a new or reused [`Response`], decimated, or streamed to a closure), and the
 /// conveniences named as python-control names them: [`step_response`](Self::step_response),
 /// [`impulse_response`](Self::impulse_response), [`initial_response`](Self::initial_response),
-/// [`forced_response`](Self::forced_response). Anything [`Simulate`] runs: [`StateSpace`]
-/// (the LTI fast path), any [`Dynamics`] model, the delay model. [`Rk4::step`] is one
-/// integration step, for code that steps a model itself.
+/// [`forced_response`](Self::forced_response) — the run surface of every method
+/// ([`Simulator`]; these are its methods for RK4). Anything [`Simulate`] runs: [`StateSpace`]
+/// (the LTI fast path), any [`Dynamics`] model, the delay model; a discrete-time
+/// [`StateSpace`] runs its own exact recursion on its samples `k Ts` (the step `h` plays no
+/// part there, see [`Simulator`]). [`Rk4::step`] is one integration step, for code that steps
+/// a model itself.
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -35,22 +39,23 @@ pub struct Rk4 {
     h: f64,
 }
 
-/// The part of a run that does not depend on where its samples go.
-struct Job<'a, S: ?Sized, I: ?Sized> {
-    system: &'a S,
-    input: &'a I,
-    x0: &'a [f64],
-    grid: Grid,
-}
-
-impl<S: Simulate + ?Sized, I: Input + ?Sized> Runner for Job<'_, S, I> {
-    fn run<K: Sink>(self, sink: &mut K) -> Result<()> {
-        let start = Start {
-            input: self.input,
-            x0: self.x0,
-            grid: &self.grid,
-        };
-        self.system.run_rk4(start, sink)
+impl<S: Simulate + ?Sized> Method<S> for Rk4 {
+    fn dims(&self, system: &S) -> Dims {
+        system.dims()
+    }
+    fn grid(&self, system: &S, t_end: f64) -> Result<Grid> {
+        match system.sample_time() {
+            Some(ts) => Grid::sampled(ts, 0.0, t_end),
+            None => Grid::new(self.h, 0.0, t_end),
+        }
+    }
+    fn run_start<I: Input + ?Sized, K: Sink>(
+        &self,
+        system: &S,
+        start: Start<'_, I>,
+        sink: &mut K,
+    ) -> Result<()> {
+        system.run_rk4(start, sink)
     }
 }
 
@@ -84,7 +89,8 @@ impl Rk4 {
     ///
     /// LTI models take the fast path (the RK4 step as a fixed linear map); nonlinear models
     /// the four stages, calling `f` exactly 4 times a step (the chapter's (4-229)). Inputs are
-    /// sampled at `t`, `t + dt/2` and `t + dt`.
+    /// sampled at `t`, `t + dt/2` and `t + dt`. A discrete-time model runs its recursion on
+    /// its samples (see [`Simulator`]).
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] if the input or `x0` do not fit the system (checked before
@@ -117,23 +123,7 @@ impl Rk4 {
         I: Input + ?Sized,
         D: Destination,
     {
-        let Dims { n, m, p } = system.dims();
-        check_dims(n, m, input.n_inputs(), x0)?;
-        let grid = self.grid(0.0, t_end)?;
-        let shape = Shape {
-            n_states: n,
-            n_outputs: p,
-            grid,
-        };
-        record.receive(
-            shape,
-            Job {
-                system,
-                input,
-                x0,
-                grid,
-            },
-        )
+        Simulator::run(self, system, input, x0, t_end, record)
     }
 
     /// The response to `input` from `x0`, every sample kept (python-control's
@@ -148,7 +138,7 @@ impl Rk4 {
         x0: &[f64],
         t_end: f64,
     ) -> Result<Response> {
-        self.run(system, input, x0, t_end, Record::all())
+        Simulator::forced_response(self, system, input, x0, t_end)
     }
 
     /// Unit-step response on input `input` from rest (python-control's `step_response` for
@@ -162,14 +152,7 @@ impl Rk4 {
         input: usize,
         t_end: f64,
     ) -> Result<Response> {
-        let m = system.dims().m;
-        check_input_index(input, m)?;
-        let u = OnInput {
-            signal: StepInput::unit(),
-            index: input,
-            n: m,
-        };
-        self.forced_response(system, &u, &vec![0.0; system.dims().n], t_end)
+        Simulator::step_response(self, system, input, t_end)
     }
 
     /// Free response from the initial state `x0` (python-control's `initial_response`).
@@ -182,13 +165,14 @@ impl Rk4 {
         x0: &[f64],
         t_end: f64,
     ) -> Result<Response> {
-        self.forced_response(system, &Zero(system.dims().m), x0, t_end)
+        Simulator::initial_response(self, system, x0, t_end)
     }
 
     /// Unit-impulse response on input `input` from rest, exact for LTI: the impulse moves
     /// the state to `x(0+) = B e_input` (the jump B·area, area 1) at t = 0, then the free
     /// response follows. The sample at t = 0 is `y(0+) = C B e_input` (the `D δ(t)` part of
-    /// the output is not a sample).
+    /// the output is not a sample). A discrete-time model gets the unit-area pulse
+    /// `u[0] = 1 / Ts` (as python-control).
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for a bad input index; otherwise as [`run`](Self::run).
@@ -198,9 +182,7 @@ impl Rk4 {
         input: usize,
         t_end: f64,
     ) -> Result<Response> {
-        check_input_index(input, model.n_inputs())?;
-        let x0: Vec<f64> = model.b().column(input).iter().copied().collect();
-        self.initial_response(model, &x0, t_end)
+        Simulator::<StateSpace>::impulse_response(self, model, input, t_end)
     }
 
     /// One classic RK4 step of `dx/dt = f(t, x, u)` from `(t, x)` with step `h`, in place:
@@ -276,35 +258,4 @@ impl Rk4 {
         apply(x, h, &s);
         Ok(())
     }
-}
-
-pub(crate) fn check_input_index(input: usize, m: usize) -> Result<()> {
-    if input >= m {
-        return Err(Error::IndexOutOfRange {
-            what: "input".into(),
-            index: input,
-            len: m,
-        });
-    }
-    Ok(())
-}
-
-/// Checks that an input signal and an initial state fit a model with `n` states and `m`
-/// inputs, and that `x0` is finite.
-pub(crate) fn check_dims(n: usize, m: usize, input_len: usize, x0: &[f64]) -> Result<()> {
-    if input_len != m {
-        return Err(Error::DimensionMismatch {
-            what: "input signal (values per time must equal the model's inputs)".into(),
-            expected: (m, 1),
-            found: (input_len, 1),
-        });
-    }
-    if x0.len() != n {
-        return Err(Error::DimensionMismatch {
-            what: "initial state x0 (length must equal the model's states)".into(),
-            expected: (n, 1),
-            found: (x0.len(), 1),
-        });
-    }
-    crate::error::check_finite("initial state x0", x0)
 }

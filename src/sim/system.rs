@@ -3,13 +3,14 @@
 use super::input::Input;
 use super::nonlinear::Dynamics;
 use super::plumbing::{Dims, RunRk4, Sink, Start};
-use super::{lti, nonlinear};
+use super::{lti, nonlinear, recursion};
 use crate::error::Result;
 use crate::ss::StateSpace;
 
 /// Something the integrators of this module can run: an LTI model ([`StateSpace`], on the
-/// fast path of [`lti`](super::lti)), any nonlinear model implementing [`Dynamics`] (the four
-/// RK4 stages), and — with its exact delays — the delay model of [`delay`](crate::delay).
+/// fast path of [`lti`](super::lti); a discrete-time one by its own recursion), any nonlinear
+/// model implementing [`Dynamics`] (the four RK4 stages), and — with its exact delays — the
+/// delay model of [`delay`](crate::delay).
 ///
 /// Sealed: to run a model of your own, implement [`Dynamics`] for it; it is then `Simulate`.
 /// A [`StateSpace`] is not a `Dynamics` (it has its own fast path); wrap it in
@@ -23,7 +24,14 @@ impl RunRk4 for StateSpace {
         Dims::of(self.n_states(), self.n_inputs(), self.n_outputs())
     }
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()> {
+        if self.is_discrete() {
+            // a difference equation: its own exact recursion on its samples
+            return recursion::run_discrete(self, start, sink);
+        }
         lti::run(self, start.input, start.x0, start.grid, sink)
+    }
+    fn sample_time(&self) -> Option<f64> {
+        StateSpace::sample_time(self)
     }
 }
 

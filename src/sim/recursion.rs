@@ -1,0 +1,236 @@
+//! The linear recursion steppers: `x+ = Φ x + Γ0 u(t)` — the exact zero-order hold of a
+//! continuous model, and the recursion of a discrete-time model (`Φ = A`, `Γ0 = B`) — and
+//! `x+ = Φ x + Γ0 u(t) + Γ1 u(t + dt)`, the exact first-order hold. Outputs `y = C x + D u(t)`.
+//!
+//! One input sample a step (at `t + dt`, kept as the next step's `u(t)`), one or two input
+//! terms: less work than the RK4 fast path's two samples and three terms. Small models (1–4
+//! states, 1–2 inputs, 1–4 outputs) run in fixed-size steppers (`nalgebra::SMatrix`, sizes
+//! chosen once per run, as the RK4 fast path does); larger ones stack `[Φ Γ0 Γ1]` into one
+//! matrix and take one matrix–vector product a step. Nothing allocates inside the loop.
+
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+
+use super::driver::{Stepper, drive, first_non_finite};
+use super::grid::Grid;
+use super::input::Input;
+use super::plumbing::{Sink, Start};
+use crate::error::Result;
+use crate::ss::StateSpace;
+
+/// The matrices of a recursion: `x+ = Φ x + Γ0 u0 (+ Γ1 u1)`, `y = C x + D u0`.
+pub(crate) struct Recursion<'a> {
+    pub phi: &'a DMatrix<f64>,
+    pub g0: &'a DMatrix<f64>,
+    /// `Some` for the first-order hold
+    pub g1: Option<&'a DMatrix<f64>>,
+    pub c: &'a DMatrix<f64>,
+    pub d: &'a DMatrix<f64>,
+}
+
+/// Largest sizes run by the fixed-size steppers.
+const MAX_FIXED_N: usize = 4;
+const MAX_FIXED_M: usize = 2;
+const MAX_FIXED_P: usize = 4;
+
+/// Runs the recursion `r` from `x0` over `grid` under `input` into `sink` (sizes validated).
+///
+/// # Errors
+/// [`Error::Diverged`](crate::Error::Diverged) when the state stops being finite.
+pub(crate) fn run<I: Input + ?Sized, S: Sink>(
+    r: &Recursion<'_>,
+    x0: &[f64],
+    input: &I,
+    grid: &Grid,
+    sink: &mut S,
+) -> Result<()> {
+    let (n, m, p) = (r.phi.nrows(), r.g0.ncols(), r.c.nrows());
+    let fixed = (1..=MAX_FIXED_N).contains(&n)
+        && (1..=MAX_FIXED_M).contains(&m)
+        && (1..=MAX_FIXED_P).contains(&p);
+    if !fixed {
+        return match r.g1 {
+            None => drive(&mut General::<false>::new(r, x0), input, grid, sink),
+            Some(_) => drive(&mut General::<true>::new(r, x0), input, grid, sink),
+        };
+    }
+    macro_rules! dispatch {
+        ($foh:literal; $(($nn:literal, $mm:literal, $pp:literal)),*) => {
+            match (n, m, p) {
+                $( ($nn, $mm, $pp) => drive(
+                    &mut Fixed::<$nn, $mm, $pp, $foh>::new(r, x0), input, grid, sink), )*
+                _ => drive(&mut General::<$foh>::new(r, x0), input, grid, sink),
+            }
+        };
+    }
+    macro_rules! sizes {
+        ($foh:literal) => {
+            dispatch!(
+                $foh;
+                (1, 1, 1), (1, 1, 2), (1, 1, 3), (1, 1, 4), (1, 2, 1), (1, 2, 2), (1, 2, 3),
+                (1, 2, 4), (2, 1, 1), (2, 1, 2), (2, 1, 3), (2, 1, 4), (2, 2, 1), (2, 2, 2),
+                (2, 2, 3), (2, 2, 4), (3, 1, 1), (3, 1, 2), (3, 1, 3), (3, 1, 4), (3, 2, 1),
+                (3, 2, 2), (3, 2, 3), (3, 2, 4), (4, 1, 1), (4, 1, 2), (4, 1, 3), (4, 1, 4),
+                (4, 2, 1), (4, 2, 2), (4, 2, 3), (4, 2, 4)
+            )
+        };
+    }
+    match r.g1 {
+        None => sizes!(false),
+        Some(_) => sizes!(true),
+    }
+}
+
+/// `src` as a fixed-size matrix (the caller guarantees the sizes match).
+fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
+    SMatrix::<f64, R, C>::from_fn(|i, j| src[(i, j)])
+}
+
+/// Fixed-size stepper: N states, M inputs, P outputs; `FOH` adds the term `Γ1 u(t + dt)`.
+struct Fixed<const N: usize, const M: usize, const P: usize, const FOH: bool> {
+    phi: SMatrix<f64, N, N>,
+    g0: SMatrix<f64, N, M>,
+    g1: SMatrix<f64, N, M>,
+    c: SMatrix<f64, P, N>,
+    d: SMatrix<f64, P, M>,
+    x: SVector<f64, N>,
+    /// the input at the start of the step (after a step: at its end)
+    u0: SVector<f64, M>,
+}
+
+impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M, P, FOH> {
+    fn new(r: &Recursion<'_>, x0: &[f64]) -> Self {
+        Fixed {
+            phi: fixed(r.phi),
+            g0: fixed(r.g0),
+            g1: r.g1.map(fixed).unwrap_or_else(SMatrix::zeros),
+            c: fixed(r.c),
+            d: fixed(r.d),
+            x: SVector::<f64, N>::from_column_slice(x0),
+            u0: SVector::zeros(),
+        }
+    }
+}
+
+impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
+    for Fixed<N, M, P, FOH>
+{
+    #[inline(always)]
+    fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
+        input.eval(t0, self.u0.as_mut_slice());
+    }
+    #[inline(always)]
+    fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, _tm: f64, t1: f64, _dt: f64) {
+        let mut u1 = SVector::<f64, M>::zeros();
+        input.eval(t1, u1.as_mut_slice());
+        self.x = if FOH {
+            self.phi * self.x + self.g0 * self.u0 + self.g1 * u1
+        } else {
+            self.phi * self.x + self.g0 * self.u0
+        };
+        self.u0 = u1;
+    }
+    #[inline(always)]
+    fn first_non_finite(&self) -> Option<usize> {
+        first_non_finite(self.x.as_slice())
+    }
+    #[inline(always)]
+    fn record<S: Sink>(&mut self, sink: &mut S, t: f64) {
+        let y = self.c * self.x + self.d * self.u0;
+        sink.record(t, self.x.as_slice(), y.as_slice());
+    }
+}
+
+/// General stepper: `z = [x; u0; u1]` (`u1` for the first-order hold only),
+/// `x+ = [Φ Γ0 Γ1] z` (one matrix–vector product), `y = [C D] [x; u0]` (`cd` holds
+/// `[C D]ᵀ`). The input is sampled straight into `z`.
+struct General<const FOH: bool> {
+    mn: DMatrix<f64>,
+    cd: DMatrix<f64>,
+    n: usize,
+    m: usize,
+    z: DVector<f64>,
+    /// the next state
+    xn: DVector<f64>,
+    y: DVector<f64>,
+}
+
+impl<const FOH: bool> General<FOH> {
+    fn new(r: &Recursion<'_>, x0: &[f64]) -> Self {
+        let (n, m, p) = (r.phi.nrows(), r.g0.ncols(), r.c.nrows());
+        let terms = if FOH { 2 } else { 1 };
+        let mut mn = DMatrix::zeros(n, n + terms * m);
+        mn.columns_mut(0, n).copy_from(r.phi);
+        mn.columns_mut(n, m).copy_from(r.g0);
+        if let (true, Some(g1)) = (FOH, r.g1) {
+            mn.columns_mut(n + m, m).copy_from(g1);
+        }
+        let mut cd = DMatrix::zeros(n + m, p);
+        cd.rows_mut(0, n).copy_from(&r.c.transpose());
+        cd.rows_mut(n, m).copy_from(&r.d.transpose());
+        let mut z = DVector::<f64>::zeros(n + terms * m);
+        z.as_mut_slice()[..n].copy_from_slice(x0);
+        General {
+            mn,
+            cd,
+            n,
+            m,
+            z,
+            xn: DVector::zeros(n),
+            y: DVector::zeros(p),
+        }
+    }
+}
+
+impl<const FOH: bool> Stepper for General<FOH> {
+    #[inline(always)]
+    fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
+        let (n, m) = (self.n, self.m);
+        input.eval(t0, &mut self.z.as_mut_slice()[n..n + m]);
+    }
+    #[inline(always)]
+    fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, _tm: f64, t1: f64, _dt: f64) {
+        let (n, m) = (self.n, self.m);
+        if FOH {
+            input.eval(t1, &mut self.z.as_mut_slice()[n + m..n + 2 * m]);
+            self.xn.gemv(1.0, &self.mn, &self.z, 0.0);
+            let zs = self.z.as_mut_slice();
+            zs[..n].copy_from_slice(self.xn.as_slice());
+            zs.copy_within(n + m..n + 2 * m, n);
+        } else {
+            self.xn.gemv(1.0, &self.mn, &self.z, 0.0);
+            let zs = self.z.as_mut_slice();
+            zs[..n].copy_from_slice(self.xn.as_slice());
+            input.eval(t1, &mut zs[n..n + m]);
+        }
+    }
+    #[inline(always)]
+    fn first_non_finite(&self) -> Option<usize> {
+        first_non_finite(&self.z.as_slice()[..self.n])
+    }
+    #[inline(always)]
+    fn record<S: Sink>(&mut self, sink: &mut S, t: f64) {
+        let (n, m) = (self.n, self.m);
+        self.y.gemv_tr(1.0, &self.cd, &self.z.rows(0, n + m), 0.0);
+        sink.record(t, &self.z.as_slice()[..n], self.y.as_slice());
+    }
+}
+
+/// The recursion `x[k+1] = A x[k] + B u[k]`, `y[k] = C x[k] + D u[k]` of a discrete-time
+/// model on the grid of its samples.
+///
+/// # Errors
+/// [`Error::Diverged`](crate::Error::Diverged) when the state stops being finite.
+pub(crate) fn run_discrete<I: Input + ?Sized, K: Sink>(
+    model: &StateSpace,
+    start: Start<'_, I>,
+    sink: &mut K,
+) -> Result<()> {
+    let r = Recursion {
+        phi: model.a(),
+        g0: model.b(),
+        g1: None,
+        c: model.c(),
+        d: model.d(),
+    };
+    run(&r, start.x0, start.input, start.grid, sink)
+}
