@@ -9,6 +9,7 @@ use crate::error::{Error, Result, check_positive};
 use crate::linalg::condition::invert_checked;
 use crate::linalg::eigen::eigenvalues;
 use crate::linalg::expm::expm;
+use crate::linalg::tolerance::rounding_bound;
 use crate::lti::TimeDomain;
 use crate::poly::Poly;
 use crate::ss::StateSpace;
@@ -185,11 +186,17 @@ pub(super) fn bilinear_tf(
         acc
     };
     let (num, den) = (map(g.num()), map(g.den()));
-    if den.is_zero() {
+    // a pole at s = 1 / (α Ts) goes to z = ∞: the z^n coefficient of the denominator,
+    // (α Ts)^n D(1 / (α Ts)), vanishes (to rounding) — the singular I − α Ts A of the
+    // state-space route
+    let size = den.coeffs().iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    let lost = den.is_zero()
+        || (g.is_proper()
+            && (den.degree() < n || den.leading().abs() <= rounding_bound(n.max(1), size)));
+    if lost {
         return Err(Error::Singular {
             what: format!(
-                "the bilinear transform (α = {alpha}, Ts = {t}) maps the denominator to zero: a \
-                 pole at s = 1 / (α Ts)"
+                "I − α Ts A in c2d (α = {alpha}, Ts = {t}: a pole at s = 1 / (α Ts) maps to z = ∞)"
             ),
         });
     }

@@ -80,7 +80,10 @@ impl Grid {
     /// The samples of a discrete-time model with sample time `ts` from `t0` up to `t_end`:
     /// `t_k = t0 + k·Ts` for `k = 0 … n`, `n = ⌊(t_end − t0) / Ts⌋` (a quotient within `1e-12`
     /// of an integer counting as that integer, as in [`new`](Self::new)); the last sample, at
-    /// `t0 + n·Ts`, is at or before `t_end`.
+    /// `t0 + n·Ts`, is at or before `t_end` (to rounding). The grid's end is chosen (within a
+    /// few ulp of `t0 + n·Ts`) so that its step [`dt`](Self::dt) is `ts` itself: the times are
+    /// `t0 + k·ts` as python-control's `arange`, and an input sampled at `k·ts` is read at
+    /// its own sample.
     ///
     /// # Errors
     /// As [`new`](Self::new) (with `ts` for `h`).
@@ -102,9 +105,26 @@ impl Grid {
             q.floor()
         };
         let n_steps = (n as usize).min(g.n_steps);
+        if n_steps == 0 {
+            return Ok(Grid {
+                t0,
+                t_end: t0,
+                n_steps,
+            });
+        }
+        // (end − t0) / n rounds to ts for an end within a few ulp of t0 + n ts
+        let k = n_steps as f64;
+        let mut end = t0 + k * ts;
+        for _ in 0..16 {
+            let dt = (end - t0) / k;
+            if dt == ts {
+                break;
+            }
+            end = if dt < ts { end.next_up() } else { end.next_down() };
+        }
         Ok(Grid {
             t0,
-            t_end: if n_steps == g.n_steps { t_end } else { t0 + n_steps as f64 * ts },
+            t_end: end,
             n_steps,
         })
     }

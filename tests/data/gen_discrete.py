@@ -28,7 +28,9 @@ Sources of truth
   s = 0: python-control's gain is NaN there; dynsys matches the low-frequency asymptote
   instead, tested in closed form).
 * Discrete analysis of the zoh-sampled models: poles, python-control's `damp` (wn, zeta via
-  ln z / Ts), dc gain (G(1)), frequency response on z = e^{j w Ts} up to Nyquist.
+  ln z / Ts), dc gain (G(1)), frequency response on z = e^{j w Ts} up to Nyquist, and the
+  frequency response of the zero-order hold in 40 digits (`freq_mp`): python-control
+  evaluates the unbalanced realisation and loses digits on the badly scaled models.
 * Discrete time responses: python-control's step_response, impulse_response (u[0] = 1/Ts)
   and forced_response (seeded random input and initial state) of several sampled models.
 * Steppers: exact solutions of continuous models (scipy expm of augmented matrices, one
@@ -100,14 +102,34 @@ def expm_mp(m):
 
 
 def zoh_mp(a, b, ts):
+    """Phi and Gamma of the zero-order hold in 40 digits (as mpmath matrices)."""
     n, m = a.shape[0], b.shape[1]
-    em = np.zeros((n + m, n + m))
-    em[:n, :n] = a * ts
-    em[:n, n:] = b * ts
-    e = expm_mp(em)
-    phi = [[float(e[i, j]) for j in range(n)] for i in range(n)]
-    gam = [[float(e[i, n + j]) for j in range(m)] for i in range(n)]
-    return phi, gam
+    em = mpmath.zeros(n + m, n + m)
+    for i in range(n):
+        for j in range(n):
+            em[i, j] = mpmath.mpf(float(a[i, j])) * mpmath.mpf(ts)
+        for j in range(m):
+            em[i, n + j] = mpmath.mpf(float(b[i, j])) * mpmath.mpf(ts)
+    e = mpmath.expm(em)
+    return e[:n, :n], e[:n, n:]
+
+
+def freq_mp(phi, gam, c, d, ts, w):
+    """C (zI - Phi)^-1 Gamma + D at z = e^{j w Ts}, 40 digits: [output][input][frequency]."""
+    n = phi.rows
+    p, m = c.shape[0], d.shape[1]
+    C = mpmath.matrix(c.tolist()) if n else None
+    out = [[[None] * len(w) for _ in range(m)] for _ in range(p)]
+    for k, wk in enumerate(w):
+        z = mpmath.exp(1j * mpmath.mpf(wk) * mpmath.mpf(ts))
+        if n:
+            x = mpmath.inverse(z * mpmath.eye(n) - phi) * gam
+            g = C * x
+        for i in range(p):
+            for j in range(m):
+                v = (g[i, j] if n else 0) + mpmath.mpf(float(d[i, j]))
+                out[i][j][k] = cplx(complex(v))
+    return out
 
 
 def charpoly_mp(m):
@@ -352,8 +374,11 @@ for s in systems:
         entry["den"] = [float(x) for x in s["den"]]
     for ts in sample_times(a):
         case = dict(ts=ts, prewarp=prewarp_w(ts), ss={}, tf={})
-        phi, gam = zoh_mp(a, b, ts)
-        case["zoh_mp"] = dict(a=phi, b=gam)
+        phi_mp, gam_mp = zoh_mp(a, b, ts)
+        case["zoh_mp"] = dict(
+            a=[[float(phi_mp[i, j]) for j in range(a.shape[0])] for i in range(a.shape[0])],
+            b=[[float(gam_mp[i, j]) for j in range(b.shape[1])] for i in range(a.shape[0])],
+        )
         for method in METHODS:
             if method == "impulse" and np.any(d != 0):
                 continue
@@ -412,6 +437,7 @@ for s in systems:
             freq=[[[cplx(resp[i, j, k]) for k in range(len(w))] for j in range(sd.ninputs)]
                   for i in range(sd.noutputs)],
             stable=bool(np.all(np.abs(poles) < 1.0)),
+            freq_mp=freq_mp(phi_mp, gam_mp, c, d, ts, w),
         )
         entry["cases"].append(case)
     out_systems.append(entry)
