@@ -185,14 +185,24 @@ impl TransferFunction {
         self.to_state_space()?.c2d(ts, method)?.transfer_function(0, 0)
     }
 
-    /// The continuous-time transfer function of a discrete one by `method` (through the
-    /// state-space realisation).
+    /// The continuous-time transfer function of a discrete one by `method`: Tustin's inverse
+    /// by substituting `z = (1 + s Ts/2) / (1 − s Ts/2)` into the coefficients; the
+    /// zero-order hold's through a realisation — the real modal one for simple poles (the
+    /// logarithm block by block, well conditioned), the controllable canonical one otherwise.
     ///
     /// # Errors
     /// As [`StateSpace::d2c`]; [`Error::Improper`](crate::Error::Improper) for an improper
-    /// transfer function.
+    /// transfer function with `D2c::Zoh`.
+    ///
+    /// ```
+    /// use dynsys::prelude::*;
+    /// let g = TransferFunction::new(&[4.0], &[1.0, 1.2, 4.0])?;
+    /// for (there, back) in [(C2d::Zoh, D2c::Zoh), (C2d::Tustin, D2c::Tustin)] {
+    ///     assert!(g.c2d(0.1, there)?.d2c(back)?.approx_eq(&g, 1e-12));
+    /// }
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
     pub fn d2c(&self, method: D2c) -> Result<TransferFunction> {
-        self.check()?;
-        self.to_state_space()?.d2c(method)?.transfer_function(0, 0)
+        d2c::tf_d2c(self, method)
     }
 }

@@ -12,7 +12,7 @@
 //! reference systems of `tests/data/gen_discrete.py`: within 4e-15 normwise relative.
 //!
 //! **Logarithm.** Inverse scaling and squaring (Kenney & Laub; Higham, *Functions of
-//! Matrices*, SIAM 2008, §11.5): square roots `M ← M^{1/2}` by the product form of the
+//! Matrices*, SIAM 2008, §11.5) on the balanced similar matrix: square roots `M ← M^{1/2}` by the product form of the
 //! Denman–Beavers iteration with determinant scaling (ibid. (6.29)) until `‖M − I‖₁ ≤ 1/4`,
 //! then the `[8/8]` Padé approximant of `log(I + X)` as the 8-point Gauss–Legendre rule of
 //! `log(I + X) = ∫₀¹ X (I + t X)⁻¹ dt` (ibid. (11.18); its error at `‖X‖ = 1/4` is below the
@@ -63,7 +63,8 @@ pub(crate) fn logm(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
         return Some(DMatrix::zeros(0, 0));
     }
     let eye = DMatrix::<f64>::identity(n, n);
-    let mut x = m.clone();
+    // log M = T log(T⁻¹ M T) T⁻¹ for the power-of-two balancing T (exact similarity)
+    let (mut x, t) = balanced_similarity(m);
     let mut k = 0;
     while one_norm(&(&x - &eye)) > LOG_SERIES_RADIUS {
         if k == MAX_SQUARE_ROOTS {
@@ -81,7 +82,12 @@ pub(crate) fn logm(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
         let z = lhs.lu().solve(&e)?;
         log += z * (0.5 * w);
     }
-    let scaled = log * 2f64.powi(k as i32);
+    let mut scaled = log * 2f64.powi(k as i32);
+    for i in 0..n {
+        for j in 0..n {
+            scaled[(i, j)] *= t[i] / t[j];
+        }
+    }
     scaled.iter().all(|v| v.is_finite()).then_some(scaled)
 }
 

@@ -5,6 +5,13 @@
 //! `alloc` installs a counting global allocator for the whole binary; its counters are per
 //! thread, so the other tests of this suite, running in parallel, do not disturb its counts.
 
+/// The files of `tests/common/` this suite uses (each suite lists its own, so no helper is
+/// dead code in it).
+#[path = "../common"]
+mod common {
+    pub mod proptest_config;
+}
+
 mod alloc;
 mod analysis;
 mod data;
