@@ -122,6 +122,54 @@ fn nonlinear(c: &mut Criterion) {
     g.finish();
 }
 
+/// The exact holds and the discrete recursion on the dc motor, next to the RK4 fast path at
+/// the same step: one input sample and one (Zoh, recursion) or two (Foh) input terms a step
+/// against RK4's two samples and three terms.
+fn holds(c: &mut Criterion) {
+    let motor = cases::dc_motor();
+    let h = 1e-5;
+    let steps = 100_000usize;
+    let t_end = steps as f64 * h;
+    let sampled = motor.c2d(h, C2d::Zoh).unwrap();
+    let mut g = c.benchmark_group("dc_motor_holds");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(steps as u64));
+    let mut resp = Response::default();
+    let rk4 = Rk4::new(h).unwrap();
+    let zoh = Zoh::new(h).unwrap();
+    let foh = Foh::new(h).unwrap();
+    let u = StepInput::unit();
+    g.bench_function("rk4_run_reuse", |b| {
+        b.iter(|| {
+            rk4.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
+                .unwrap();
+            black_box(&resp);
+        })
+    });
+    g.bench_function("zoh_run_reuse", |b| {
+        b.iter(|| {
+            zoh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
+                .unwrap();
+            black_box(&resp);
+        })
+    });
+    g.bench_function("foh_run_reuse", |b| {
+        b.iter(|| {
+            foh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
+                .unwrap();
+            black_box(&resp);
+        })
+    });
+    g.bench_function("discrete_recursion_run_reuse", |b| {
+        b.iter(|| {
+            rk4.run(&sampled, &u, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
+                .unwrap();
+            black_box(&resp);
+        })
+    });
+    g.finish();
+}
+
 #[cfg(feature = "rayon")]
 fn batch(c: &mut Criterion) {
     let mut g = c.benchmark_group("batch_1000_dc_motors");
@@ -177,5 +225,5 @@ fn batch(c: &mut Criterion) {
 #[cfg(not(feature = "rayon"))]
 fn batch(_c: &mut Criterion) {}
 
-criterion_group!(benches, dc_motor, large, nonlinear, batch);
+criterion_group!(benches, dc_motor, large, nonlinear, holds, batch);
 criterion_main!(benches);

@@ -179,8 +179,62 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     row(&format!("maglev {steps} steps (Dynamics)"), a, b);
 
+    holds(fast, reps)?;
     batch(fast, reps)?;
     println!("load average after: {}", load());
+    Ok(())
+}
+
+/// The exact holds and the discrete recursion against the RK4 fast path (the "limit" column
+/// is RK4's own run on the same model, step and storage: a ratio at or below 1 is as fast).
+fn holds(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
+    let motor = cases::dc_motor();
+    let h = 1e-5;
+    let steps = if fast { 2_000 } else { 100_000 };
+    let t_end = steps as f64 * h;
+    let sampled = motor.c2d(h, C2d::Zoh)?;
+    let (rk4, zoh, foh) = (Rk4::new(h)?, Zoh::new(h)?, Foh::new(h)?);
+    let u = StepInput::unit();
+    let (mut a, mut b) = (Response::default(), Response::default());
+    println!("{:<46} {:>10} {:>10} {:>8}", "exact holds vs RK4", "method", "RK4", "ratio");
+    let mut rk4_run = || {
+        rk4.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut b))
+            .expect("run");
+        black_box(&b);
+    };
+    let (x, y) = race(
+        reps,
+        steps,
+        || {
+            zoh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut a))
+                .expect("run");
+            black_box(&a);
+        },
+        &mut rk4_run,
+    );
+    row(&format!("dc motor {steps} steps, Zoh, reused"), x, y);
+    let (x, y) = race(
+        reps,
+        steps,
+        || {
+            foh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut a))
+                .expect("run");
+            black_box(&a);
+        },
+        &mut rk4_run,
+    );
+    row(&format!("dc motor {steps} steps, Foh, reused"), x, y);
+    let (x, y) = race(
+        reps,
+        steps,
+        || {
+            rk4.run(&sampled, &u, &[0.0; 3], t_end, Record::all().reuse(&mut a))
+                .expect("run");
+            black_box(&a);
+        },
+        &mut rk4_run,
+    );
+    row(&format!("dc motor {steps} samples, discrete recursion"), x, y);
     Ok(())
 }
 
