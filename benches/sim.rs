@@ -162,8 +162,14 @@ fn holds(c: &mut Criterion) {
     });
     g.bench_function("discrete_recursion_run_reuse", |b| {
         b.iter(|| {
-            rk4.run(&sampled, &u, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
-                .unwrap();
+            rk4.run(
+                &sampled,
+                &u,
+                &[0.0; 3],
+                t_end,
+                Record::all().reuse(&mut resp),
+            )
+            .unwrap();
             black_box(&resp);
         })
     });

@@ -196,7 +196,10 @@ fn holds(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
     let (rk4, zoh, foh) = (Rk4::new(h)?, Zoh::new(h)?, Foh::new(h)?);
     let u = StepInput::unit();
     let (mut a, mut b) = (Response::default(), Response::default());
-    println!("{:<46} {:>10} {:>10} {:>8}", "exact holds vs RK4", "method", "RK4", "ratio");
+    println!(
+        "{:<46} {:>10} {:>10} {:>8}",
+        "exact holds vs RK4", "method", "RK4", "ratio"
+    );
     let mut rk4_run = || {
         rk4.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut b))
             .expect("run");
@@ -234,7 +237,11 @@ fn holds(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
         },
         &mut rk4_run,
     );
-    row(&format!("dc motor {steps} samples, discrete recursion"), x, y);
+    row(
+        &format!("dc motor {steps} samples, discrete recursion"),
+        x,
+        y,
+    );
     Ok(())
 }
 

@@ -31,7 +31,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // ---------------------------------------------------------------------------- dc motor
     let motor = DcMotor::default();
     let speed = motor.voltage_to_speed(); // ea [V] -> wm [rad/s]
-    println!("dc motor (4-208), speed per volt: continuous poles {:?}", speed.poles()?);
+    println!(
+        "dc motor (4-208), speed per volt: continuous poles {:?}",
+        speed.poles()?
+    );
     println!(
         "\nsampled dc motor, ea -> wm: poles in z, dc gain G(1), damping of the poles via ln z / Ts"
     );
@@ -72,7 +75,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // step responses of the continuous motor and the zoh-sampled ones
     let t_end = 0.06;
     let exact = Zoh::new(1e-5)?.step_response(&speed, 0, t_end)?;
-    let (tc, yc) = (common::thin(exact.times(), 600), common::thin(exact.output(0), 600));
+    let (tc, yc) = (
+        common::thin(exact.times(), 600),
+        common::thin(exact.output(0), 600),
+    );
     let mut curves = vec![(tc, yc, "continuous".to_string())];
     for rate in [1_000.0, 200.0] {
         let d = speed.c2d(1.0 / rate, C2d::Zoh)?;
@@ -138,7 +144,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             info[0].zeta
         );
         if [1_000.0, 200.0, 50.0].contains(&rate) {
-            let keep = r.times().iter().take_while(|&&t| t <= t_plot + 1e-12).count();
+            let keep = r
+                .times()
+                .iter()
+                .take_while(|&&t| t <= t_plot + 1e-12)
+                .count();
             let (x, y) = staircase(&r.times()[..keep], &r.output(0)[..keep]);
             loops.push((x, y, format!("sampled loop {rate} Hz")));
         }
@@ -162,11 +172,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          ramp over the sample before it):"
     );
     let y_c = reference.output(0)[reference.times().iter().position(|&t| t >= 0.01).unwrap()];
-    for (name, m) in methods.iter().chain(&[("prewarp wn", C2d::TustinPrewarp { omega: wn })]) {
+    for (name, m) in methods
+        .iter()
+        .chain(&[("prewarp wn", C2d::TustinPrewarp { omega: wn })])
+    {
         let d = cl.c2d(1e-3, *m)?.to_state_space()?;
         let r = Rk4::new(1.0)?.step_response(&d, 0, 0.01)?;
         let y = *r.output(0).last().unwrap();
-        println!("    {name:<12} {y:.6}   (continuous {y_c:.6}, difference {:+.2e})", y - y_c);
+        println!(
+            "    {name:<12} {y:.6}   (continuous {y_c:.6}, difference {:+.2e})",
+            y - y_c
+        );
     }
 
     // ------------------------------------------------------------- Tustin's warping
@@ -195,12 +211,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let bode: Vec<(String, Vec<Complex64>)> = vec![
         ("continuous".to_string(), cl.freq_response(&w)),
         ("zoh".to_string(), cl.c2d(ts, C2d::Zoh)?.freq_response(&w)),
-        ("tustin".to_string(), cl.c2d(ts, C2d::Tustin)?.freq_response(&w)),
+        (
+            "tustin".to_string(),
+            cl.c2d(ts, C2d::Tustin)?.freq_response(&w),
+        ),
         (
             format!("tustin prewarped at {w_peak:.0} rad/s"),
-            cl.c2d(ts, C2d::TustinPrewarp { omega: w_peak })?.freq_response(&w),
+            cl.c2d(ts, C2d::TustinPrewarp { omega: w_peak })?
+                .freq_response(&w),
         ),
-        ("matched".to_string(), cl.c2d(ts, C2d::Matched)?.freq_response(&w)),
+        (
+            "matched".to_string(),
+            cl.c2d(ts, C2d::Matched)?.freq_response(&w),
+        ),
     ];
     println!(
         "\nTustin's warping: fin servo loop K = {k} (w_n = {wn:.1} rad/s, zeta = {zeta:.3}) at 500 Hz \
@@ -284,7 +307,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (tz, ez) = error_of(&zoh, h);
     let (ts2, es2) = error_of(&rk4_stable, 2e-4);
     let (ts3, es3) = error_of(&rk4_past, 3e-4);
-    let (tx, ty) = (common::thin(truth.times(), 800), common::thin(truth.output(0), 800));
+    let (tx, ty) = (
+        common::thin(truth.times(), 800),
+        common::thin(truth.output(0), 800),
+    );
     plot(
         &dir,
         "stiff_motor.svg",
@@ -293,7 +319,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "wm [rad/s]",
         &[
             Series::new(format!("RK4 h = {fine:e} (reference)"), &tx, &ty),
-            Series::new("Zoh h = 1 ms (its samples, exact)", zoh.times(), zoh.output(0)),
+            Series::new(
+                "Zoh h = 1 ms (its samples, exact)",
+                zoh.times(),
+                zoh.output(0),
+            ),
             Series::new(
                 "RK4 h = 0.2 ms (h |lambda| = 2.0, stable)",
                 rk4_stable.times(),

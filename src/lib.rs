@@ -15,7 +15,8 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
-//! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
+//! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229); the exact zero- and first-order-hold steppers [`Zoh`](sim::Zoh), [`Foh`](sim::Foh) | [`sim`] |
+//! | sampled time: discrete models (a [`TimeDomain`] on every model), `c2d` / `d2c` (zoh, foh, Tustin, prewarping, matched, impulse invariance), discrete delays `z^{-k}` | [`discrete`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
 //! | block diagrams, named-signal interconnection (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
@@ -67,8 +68,8 @@
 #![forbid(unsafe_code)]
 
 // in the order the files build on each other (no file imports one above it):
-// error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis <- sim
-//       <- linearize, delay, connect, sfg <- models, units
+// error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis, discrete
+//       <- sim <- linearize, delay, connect, sfg <- models, units
 pub mod analysis;
 pub mod connect;
 mod conversions;

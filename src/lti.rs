@@ -126,7 +126,7 @@ impl TimeDomain {
     }
 
     /// The same domain: both continuous, or both discrete with sample times equal to within
-    /// `1e-12` relative ([`SAMPLE_TIME_MATCH`]).
+    /// `1e-12` relative (`3 × 0.1` and `0.3` are the same sample time).
     pub fn same_as(self, other: TimeDomain) -> bool {
         match (self, other) {
             (TimeDomain::Continuous, TimeDomain::Continuous) => true,

@@ -356,8 +356,7 @@ pub(super) fn matched(g: &TransferFunction, ts: f64) -> Result<TransferFunction>
     }
     let (kn, kd) = (g.num().zeros_at_origin(), g.den().zeros_at_origin());
     let (n1, d1) = (g.num().shift_down(kn), g.den().shift_down(kd));
-    let k = ts.powi(kd as i32 - kn as i32) * (n1.leading() / d1.leading())
-        * det_integral(&d1, ts)?
+    let k = ts.powi(kd as i32 - kn as i32) * (n1.leading() / d1.leading()) * det_integral(&d1, ts)?
         / det_integral(&n1, ts)?;
     let one = Complex64::new(1.0, 0.0);
     let mut zeros = mapped_roots(&n1, ts)?;

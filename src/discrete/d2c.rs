@@ -4,8 +4,8 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use super::{C2d, D2c};
 use super::c2d::prewarped_step;
+use super::{C2d, D2c};
 use crate::error::{Error, Result};
 use crate::linalg::condition::invert_checked;
 use crate::linalg::expm::logm;
@@ -222,7 +222,13 @@ fn zoh_modal(g: &TransferFunction, ts: f64) -> Result<Option<StateSpace>> {
     let n = den.degree();
     let num = g.num().scale(1.0 / g.den().leading());
     // d = lim G(z) as z → ∞; the strictly proper rest N − d D over D
-    let d0 = if num.degree() == n && n > 0 { num.leading() } else if n == 0 { num.coeff(0) } else { 0.0 };
+    let d0 = if num.degree() == n && n > 0 {
+        num.leading()
+    } else if n == 0 {
+        num.coeff(0)
+    } else {
+        0.0
+    };
     if n == 0 {
         let s = StateSpace::from_gain(DMatrix::from_element(1, 1, d0))?;
         return Ok(Some(s));
@@ -232,19 +238,30 @@ fn zoh_modal(g: &TransferFunction, ts: f64) -> Result<Option<StateSpace>> {
     let big = poles.iter().fold(1.0f64, |m, p| m.max(p.norm()));
     for (i, p) in poles.iter().enumerate() {
         check_loggable(*p, n, big)?;
-        if poles[i + 1..].iter().any(|q| (p - q).norm() <= MODAL_SEPARATION * big) {
+        if poles[i + 1..]
+            .iter()
+            .any(|q| (p - q).norm() <= MODAL_SEPARATION * big)
+        {
             return Ok(None);
         }
     }
     let dden = den.derivative();
-    let (mut a, mut b, mut c) = (DMatrix::zeros(n, n), DMatrix::zeros(n, 1), DMatrix::zeros(1, n));
+    let (mut a, mut b, mut c) = (
+        DMatrix::zeros(n, n),
+        DMatrix::zeros(n, 1),
+        DMatrix::zeros(1, n),
+    );
     let mut k = 0;
     for p in poles.iter().filter(|p| p.im >= 0.0) {
         let rho = rest.eval_complex(*p) / dden.eval_complex(*p);
         let l = p.ln() / ts;
         // ln z / (z − 1), → 1 at z = 1
         let w = p - 1.0;
-        let f = if w.norm() == 0.0 { Complex64::new(1.0, 0.0) } else { p.ln() / w } / ts;
+        let f = if w.norm() == 0.0 {
+            Complex64::new(1.0, 0.0)
+        } else {
+            p.ln() / w
+        } / ts;
         if p.im == 0.0 {
             a[(k, k)] = l.re;
             b[(k, 0)] = f.re;
@@ -266,7 +283,12 @@ fn zoh_modal(g: &TransferFunction, ts: f64) -> Result<Option<StateSpace>> {
         // the roots did not come in exact conjugate pairs: the general route
         return Ok(None);
     }
-    Ok(Some(StateSpace::new(a, b, c, DMatrix::from_element(1, 1, d0))?))
+    Ok(Some(StateSpace::new(
+        a,
+        b,
+        c,
+        DMatrix::from_element(1, 1, d0),
+    )?))
 }
 
 /// [`Error::Invalid`] for a pole with no real logarithm (at `z = 0`, or on the negative real

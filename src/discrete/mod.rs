@@ -178,11 +178,16 @@ impl TransferFunction {
         if let Some((alpha, t)) = c2d::bilinear_family(method, ts)? {
             if self.is_discrete() {
                 // the state-space route says what is wrong
-                return self.to_state_space()?.c2d(ts, method)?.transfer_function(0, 0);
+                return self
+                    .to_state_space()?
+                    .c2d(ts, method)?
+                    .transfer_function(0, 0);
             }
             return c2d::bilinear_tf(self, ts, alpha, t);
         }
-        self.to_state_space()?.c2d(ts, method)?.transfer_function(0, 0)
+        self.to_state_space()?
+            .c2d(ts, method)?
+            .transfer_function(0, 0)
     }
 
     /// The continuous-time transfer function of a discrete one by `method`: Tustin's inverse

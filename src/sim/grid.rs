@@ -120,7 +120,11 @@ impl Grid {
             if dt == ts {
                 break;
             }
-            end = if dt < ts { end.next_up() } else { end.next_down() };
+            end = if dt < ts {
+                end.next_up()
+            } else {
+                end.next_down()
+            };
         }
         Ok(Grid {
             t0,

@@ -1,10 +1,18 @@
-//! Simulation: the fixed-step RK4 integrator and its one run surface.
+//! Simulation: the fixed-step RK4 integrator, the exact zero- and first-order-hold steppers,
+//! and their one run surface.
 //!
 //! **What runs.** Anything [`Simulate`]: an LTI model ([`StateSpace`](crate::StateSpace)), any
 //! nonlinear model `dx/dt = f(t, x, u)` (4-229) implementing [`Dynamics`], and the delay model
-//! of [`delay`](crate::delay) with its exact delays.
+//! of [`delay`](crate::delay) with its exact delays. A discrete-time model runs its own
+//! recursion `x[k+1] = A x[k] + B u[k]` on its samples `k Ts`, whatever the method.
 //!
-//! **One entry point.** [`Rk4::run`]`(system, input, x0, t_end, record)`; the last argument,
+//! **Which method.** [`Rk4`] for everything; [`Zoh`] and [`Foh`] for continuous LTI models,
+//! exact at any step for inputs held (or linear) over each step — the step for a stiff model,
+//! where RK4 needs `h |λ| < 2.78`. They share one run surface, the [`Simulator`] trait (in the
+//! prelude), so code written for one runs with another.
+//!
+//! **One entry point.** [`Simulator::run`]`(system, input, x0, t_end, record)` (for RK4 also
+//! [`Rk4::run`]); the last argument,
 //! a [`Record`], says where the samples go — a new [`Response`] ([`Record::all`], decimated
 //! with [`Record::every`]), a reused one ([`Record::reuse`]), or a closure
 //! ([`Record::stream`]). The conveniences are named as python-control names them:
@@ -18,8 +26,9 @@
 //! run through the one time-loop driver, `sim/driver.rs` (`drive`: grid, input samples,
 //! finiteness check, decimation, recording), which drives a *stepper*: the LTI fast path of
 //! [`lti`] (the RK4 step as a fixed linear map built once per run by the kernel, fixed-size
-//! steppers for small models), the nonlinear stages of [`nonlinear`], or the exact-delay method
-//! of steps.
+//! steppers for small models), the nonlinear stages of [`nonlinear`], the exact-delay method
+//! of steps, or the linear recursion `x+ = Φ x + Γ0 u(t) (+ Γ1 u(t + dt))` of the holds and of
+//! discrete models (`sim/recursion.rs`: one input sample a step, fixed-size for small models).
 //!
 //! **Time grid** ([`Grid`]). A run from 0 to `t_end` takes `n = ceil(t_end / h)` steps of
 //! exactly `dt = t_end / n`; the k-th time is `k·dt`, one multiplication, and the last sample
@@ -60,8 +69,8 @@ mod kernel;
 pub mod lti;
 pub mod nonlinear;
 pub(crate) mod plumbing;
-mod recursion;
 pub mod record;
+mod recursion;
 pub mod response;
 mod rk4;
 mod scalar;

@@ -334,11 +334,9 @@ fn pade_loops_of_rising_order_approach_the_exact_loop() {
     let td = delay::transport_lag(4.0, 4.0).unwrap();
     let plant = TransferFunction::new(&[1.0], &[2.0, 1.0]).unwrap();
     let pi = TransferFunction::new(&[0.8, 0.4], &[1.0, 0.0]).unwrap();
-    let lp = DelayedSystem::delayed_feedback(
-        &plant.series(&pi).unwrap().to_state_space().unwrap(),
-        td,
-    )
-    .unwrap();
+    let lp =
+        DelayedSystem::delayed_feedback(&plant.series(&pi).unwrap().to_state_space().unwrap(), td)
+            .unwrap();
     let (h, t_end) = (1e-3, 20.0);
     let sim = Rk4::new(h).unwrap();
     let exact = sim.step_response(&lp, 0, t_end).unwrap();

@@ -71,14 +71,22 @@ fn counts<M: Simulator<StateSpace>>(m: &M, g: &StateSpace, t_end: f64) -> (usize
         n: g.n_inputs(),
     };
     let mut r = Response::default();
-    m.run(g, &u, &x0, t_end, Record::all().reuse(&mut r)).unwrap();
+    m.run(g, &u, &x0, t_end, Record::all().reuse(&mut r))
+        .unwrap();
     let reused = allocs_of(|| {
-        m.run(g, &u, &x0, t_end, Record::all().reuse(&mut r)).unwrap();
+        m.run(g, &u, &x0, t_end, Record::all().reuse(&mut r))
+            .unwrap();
     });
     let mut sum = 0.0;
     let streamed = allocs_of(|| {
-        m.run(g, &u, &x0, t_end, Record::all().stream(|_, _, y| sum += y[0]))
-            .unwrap();
+        m.run(
+            g,
+            &u,
+            &x0,
+            t_end,
+            Record::all().stream(|_, _, y| sum += y[0]),
+        )
+        .unwrap();
     });
     assert!(sum.is_finite());
     (reused, streamed)
@@ -99,7 +107,10 @@ fn holds_and_the_recursion_allocate_nothing_per_step() {
             ("recursion", counts(&rk4, &d, 1.0), counts(&rk4, &d, 100.0)),
         ] {
             // 100 against 10 000 steps: the same allocations (the matrices, built once)
-            assert_eq!(short, long, "{what} {n} states: (reused, streamed) allocations");
+            assert_eq!(
+                short, long,
+                "{what} {n} states: (reused, streamed) allocations"
+            );
         }
     }
 }

@@ -72,7 +72,12 @@ fn zero_order_hold_models_match_python_control_analysis() {
                 w_damp = w_damp.max(e);
                 if zeta[k].is_finite() {
                     let e = (pi.zeta - zeta[k]).abs() * wn[k] / scale;
-                    assert!(e <= ANALYSIS_TOL, "{at}: zeta[{k}] {} vs {}", pi.zeta, zeta[k]);
+                    assert!(
+                        e <= ANALYSIS_TOL,
+                        "{at}: zeta[{k}] {} vs {}",
+                        pi.zeta,
+                        zeta[k]
+                    );
                 } else {
                     assert!(pi.zeta.is_nan(), "{at}: zeta[{k}] {} (integrator)", pi.zeta);
                 }
@@ -88,7 +93,10 @@ fn zero_order_hold_models_match_python_control_analysis() {
                 let (want, got) = (g_cont[(i, j)], g[(i, j)]);
                 if want.is_finite() {
                     let e = (got - want).abs() / want.abs().max(1.0);
-                    assert!(e <= ANALYSIS_TOL, "{at}: dc gain ({i}, {j}) {got} vs {want}");
+                    assert!(
+                        e <= ANALYSIS_TOL,
+                        "{at}: dc gain ({i}, {j}) {got} vs {want}"
+                    );
                     w_dc = w_dc.max(e);
                     let pc = f(v);
                     if pc.is_finite() {
@@ -114,14 +122,22 @@ fn zero_order_hold_models_match_python_control_analysis() {
                 for (k, want) in want.iter().enumerate() {
                     let floor = want.norm().max(FREQ_FLOOR * peak);
                     let e = (fr[k][(i, j)] - want).norm() / floor;
-                    assert!(e <= ANALYSIS_TOL, "{at}: G(e^jwTs) ({i},{j}) w = {}: {e:e}", w[k]);
+                    assert!(
+                        e <= ANALYSIS_TOL,
+                        "{at}: G(e^jwTs) ({i},{j}) w = {}: {e:e}",
+                        w[k]
+                    );
                     w_freq = w_freq.max(e);
                     let pc = cplx(&theirs[i][j][k]);
                     w_freq_control = w_freq_control.max((pc - want).norm() / floor);
                 }
             }
         }
-        assert_eq!(d.is_stable().unwrap(), an["stable"].as_bool().unwrap(), "{at}");
+        assert_eq!(
+            d.is_stable().unwrap(),
+            an["stable"].as_bool().unwrap(),
+            "{at}"
+        );
     });
     println!(
         "analysis vs python-control: poles {w_poly:.1e}, damp {w_damp:.1e}; freq response vs \
@@ -142,8 +158,10 @@ fn sampled_damping_is_the_continuous_damping() {
         let (wn, zeta) = ((4500.0 * k).sqrt(), 2.692 / k.sqrt());
         for p in d.damp().unwrap() {
             let cont = cl.damp().unwrap();
-            assert!(cont.iter().any(|c| (c.wn - p.wn).abs() < 1e-9 * c.wn
-                && (c.zeta - p.zeta).abs() < 1e-9));
+            assert!(
+                cont.iter()
+                    .any(|c| (c.wn - p.wn).abs() < 1e-9 * c.wn && (c.zeta - p.zeta).abs() < 1e-9)
+            );
             if k == 100.0 {
                 // an underdamped pair: both poles carry the pair's ω_n and ζ
                 assert!((p.wn - wn).abs() < 1e-9 * wn, "wn {}", p.wn);
@@ -252,7 +270,10 @@ fn discrete_transfer_functions_print_and_evaluate_in_z() {
     let g = (&z - 0.5) / (&z * &z - 1.2 * &z + 0.5);
     assert_eq!(g.sample_time(), Some(0.1));
     let text = g.to_string();
-    assert!(text.contains("z^2 - 1.2 z + 0.5") && !text.contains('s'), "{text}");
+    assert!(
+        text.contains("z^2 - 1.2 z + 0.5") && !text.contains('s'),
+        "{text}"
+    );
     let ss = g.to_state_space().unwrap();
     assert_eq!(ss.sample_time(), Some(0.1));
     let w = [0.5, 3.0, 10.0, 31.0];
@@ -266,5 +287,8 @@ fn discrete_transfer_functions_print_and_evaluate_in_z() {
     }
     assert!((g.eval(Complex64::new(1.0, 0.0)) - g.dc_gain()).norm() < 1e-15);
     assert!(ss.transfer_function(0, 0).unwrap().approx_eq(&g, 1e-14));
-    assert_eq!(g.domain().nyquist_frequency(), Some(std::f64::consts::PI / 0.1));
+    assert_eq!(
+        g.domain().nyquist_frequency(),
+        Some(std::f64::consts::PI / 0.1)
+    );
 }

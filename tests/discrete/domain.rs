@@ -51,7 +51,8 @@ fn mixing_domains_is_an_error_naming_both() {
     names_both(&cs.series(&ds1).unwrap_err(), None, Some(0.1));
     names_both(&ds1.parallel(&ds2).unwrap_err(), Some(0.1), Some(0.2));
     names_both(
-        &ds2.feedback_with_sign(&cs, FeedbackSign::Positive).unwrap_err(),
+        &ds2.feedback_with_sign(&cs, FeedbackSign::Positive)
+            .unwrap_err(),
         Some(0.2),
         None,
     );
@@ -74,7 +75,10 @@ fn mixing_domains_is_an_error_naming_both() {
     .unwrap_err();
     names_both(&e, Some(0.1), None);
     let text = e.to_string();
-    assert!(text.contains("block 1") && text.contains("block 2"), "{text}");
+    assert!(
+        text.contains("block 1") && text.contains("block 2"),
+        "{text}"
+    );
     // a sampled loop connects, and keeps its sample time
     let cl = connect(
         &[
@@ -135,7 +139,10 @@ fn operators_remember_a_mismatch() {
         }
         // and the mismatch survives more arithmetic
         let more = 2.0 * &mixed * &c;
-        assert!(matches!(more.poles(), Err(Error::TimeDomainMismatch { .. })));
+        assert!(matches!(
+            more.poles(),
+            Err(Error::TimeDomainMismatch { .. })
+        ));
     }
 }
 
@@ -149,8 +156,14 @@ fn bad_sample_times_and_frequencies_are_errors() {
             gs.c2d(ts, C2d::Tustin).unwrap_err(),
             g.c2d(ts, C2d::Matched).unwrap_err(),
             TransferFunction::new_discrete(&[1.0], &[1.0, 0.5], ts).unwrap_err(),
-            StateSpace::new_discrete(dmatrix![0.5], dmatrix![1.0], dmatrix![1.0], dmatrix![0.0], ts)
-                .unwrap_err(),
+            StateSpace::new_discrete(
+                dmatrix![0.5],
+                dmatrix![1.0],
+                dmatrix![1.0],
+                dmatrix![0.0],
+                ts,
+            )
+            .unwrap_err(),
             TimeDomain::discrete(ts).unwrap_err(),
             TransferFunction::z(ts).unwrap_err(),
             TransferFunction::delay_samples(2, ts).unwrap_err(),
@@ -172,7 +185,11 @@ fn bad_sample_times_and_frequencies_are_errors() {
         let m = C2d::TustinPrewarp { omega };
         for e in [g.c2d(0.1, m).unwrap_err(), gs.c2d(0.1, m).unwrap_err()] {
             match &e {
-                Error::InvalidParameter { name, value, reason } => {
+                Error::InvalidParameter {
+                    name,
+                    value,
+                    reason,
+                } => {
                     assert_eq!(name, "prewarp frequency");
                     assert!(value.is_nan() || *value == omega);
                     assert!(reason.contains("Nyquist"), "{reason}");
@@ -196,8 +213,14 @@ fn what_c2d_and_d2c_cannot_do_is_an_error() {
     let ts = 0.1;
     // d2c by zero-order hold of a pole at z = 0 (a delay) or on the negative real axis
     for (pole, what) in [(0.0, "z = 0"), (-0.5, "negative real axis")] {
-        let d = StateSpace::new_discrete(dmatrix![pole], dmatrix![1.0], dmatrix![1.0], dmatrix![0.0], ts)
-            .unwrap();
+        let d = StateSpace::new_discrete(
+            dmatrix![pole],
+            dmatrix![1.0],
+            dmatrix![1.0],
+            dmatrix![0.0],
+            ts,
+        )
+        .unwrap();
         let e = d.d2c(D2c::Zoh).unwrap_err();
         assert!(matches!(e, Error::Invalid { .. }), "{e}");
         let text = e.to_string();
@@ -213,8 +236,14 @@ fn what_c2d_and_d2c_cannot_do_is_an_error() {
     let delay = StateSpace::delay_samples(2, 1, ts).unwrap();
     assert!(delay.d2c(D2c::Zoh).is_err());
     // Tustin's d2c of a pole at z = −1 (it maps to s = ∞)
-    let d = StateSpace::new_discrete(dmatrix![-1.0], dmatrix![1.0], dmatrix![1.0], dmatrix![0.0], ts)
-        .unwrap();
+    let d = StateSpace::new_discrete(
+        dmatrix![-1.0],
+        dmatrix![1.0],
+        dmatrix![1.0],
+        dmatrix![0.0],
+        ts,
+    )
+    .unwrap();
     assert!(matches!(d.d2c(D2c::Tustin), Err(Error::Singular { .. })));
     // impulse invariance needs D = 0
     let biproper = TransferFunction::new(&[1.0, 3.0], &[1.0, 1.0]).unwrap();
@@ -233,7 +262,10 @@ fn what_c2d_and_d2c_cannot_do_is_an_error() {
     // backward Euler at the pole s = 1 / Ts: I − Ts A singular
     let unstable = TransferFunction::new(&[1.0], &[1.0, -10.0]).unwrap();
     assert!(matches!(
-        unstable.to_state_space().unwrap().c2d(ts, C2d::BackwardEuler),
+        unstable
+            .to_state_space()
+            .unwrap()
+            .c2d(ts, C2d::BackwardEuler),
         Err(Error::Singular { .. })
     ));
     assert!(matches!(
@@ -256,7 +288,10 @@ fn what_c2d_and_d2c_cannot_do_is_an_error() {
     assert!(DelayedSystem::new(ds.clone(), 0.2, 0.0).is_err());
     // without delays it is its core, and runs its recursion
     let nodelay = DelayedSystem::from(ds.clone());
-    let a = Rk4::new(1e-3).unwrap().step_response(&nodelay, 0, 1.0).unwrap();
+    let a = Rk4::new(1e-3)
+        .unwrap()
+        .step_response(&nodelay, 0, 1.0)
+        .unwrap();
     let b = Rk4::new(1e-3).unwrap().step_response(&ds, 0, 1.0).unwrap();
     assert_eq!(a, b);
 }

@@ -176,7 +176,8 @@ fn matched_matches_python_control() {
         let ts = case["ts"].as_f64().unwrap();
         let got = g.c2d(ts, C2d::Matched).unwrap();
         let (num, den) = monic(&got);
-        let e = normwise(&num, &vec_f(&want["num_mp"])).max(normwise(&den, &vec_f(&want["den_mp"])));
+        let e =
+            normwise(&num, &vec_f(&want["num_mp"])).max(normwise(&den, &vec_f(&want["den_mp"])));
         assert!(e <= TOL, "{} Ts = {ts}: {e:e}\n{got}", s["name"]);
         worst = worst.max(e);
         // python-control itself, where its roots are accurate (all but the triple pole)
@@ -184,7 +185,11 @@ fn matched_matches_python_control() {
             .max(normwise(&den, &vec_f(&want["den_control"])));
         worst_control = worst_control.max(ec);
         if s["name"] != "triple_pole" {
-            assert!(ec <= TOL, "{} Ts = {ts} vs python-control: {ec:e}", s["name"]);
+            assert!(
+                ec <= TOL,
+                "{} Ts = {ts} vs python-control: {ec:e}",
+                s["name"]
+            );
         }
         count += 1;
         // and the state-space form of a SISO model maps the same transfer function
@@ -207,7 +212,9 @@ fn matched_matches_python_control() {
 #[test]
 fn matched_with_integrators_keeps_the_low_frequency_asymptote() {
     let ts = 0.1;
-    let g = TransferFunction::integrator().c2d(ts, C2d::Matched).unwrap();
+    let g = TransferFunction::integrator()
+        .c2d(ts, C2d::Matched)
+        .unwrap();
     let want = TransferFunction::new_discrete(&[ts], &[1.0, -1.0], ts).unwrap();
     assert!(g.approx_eq(&want, 1e-15), "{g}");
     let a: f64 = 2.0;
@@ -226,7 +233,6 @@ fn matched_with_integrators_keeps_the_low_frequency_asymptote() {
         .unwrap();
     let (p1, p2) = ((-ts).exp(), (-2.0 * ts).exp());
     let k = 0.5 * (1.0 - p1) * (1.0 - p2) / ts;
-    let want =
-        TransferFunction::new_discrete(&[k, -k], &[1.0, -(p1 + p2), p1 * p2], ts).unwrap();
+    let want = TransferFunction::new_discrete(&[k, -k], &[1.0, -(p1 + p2), p1 * p2], ts).unwrap();
     assert!(g.approx_eq(&want, 1e-14), "{g}");
 }

@@ -54,7 +54,12 @@ fn model_error(got: &StateSpace, want: &StateSpace) -> f64 {
         rel(got.a(), want.a(), scale),
         rel(got.b(), want.b(), scale),
         rel(got.c(), want.c(), scale),
-        (got.d() - want.d()).norm() / want.d().norm().max(want.c().norm() * want.b().norm()).max(1e-300),
+        (got.d() - want.d()).norm()
+            / want
+                .d()
+                .norm()
+                .max(want.c().norm() * want.b().norm())
+                .max(1e-300),
     ]
     .into_iter()
     .fold(0.0, f64::max)
@@ -72,7 +77,10 @@ fn d2c_inverts_c2d_on_the_reference_systems() {
         let pairs = [
             (C2d::Zoh, D2c::Zoh),
             (C2d::Tustin, D2c::Tustin),
-            (C2d::TustinPrewarp { omega: w }, D2c::TustinPrewarp { omega: w }),
+            (
+                C2d::TustinPrewarp { omega: w },
+                D2c::TustinPrewarp { omega: w },
+            ),
         ];
         for (k, (there, back)) in pairs.into_iter().enumerate() {
             let sampled = match g.c2d(ts, there) {
@@ -84,7 +92,11 @@ fn d2c_inverts_c2d_on_the_reference_systems() {
                 .unwrap_or_else(|e| panic!("{} Ts = {ts} {back:?}: {e}", s["name"]));
             assert_eq!(again.sample_time(), None);
             let e = model_error(&again, &g);
-            assert!(e <= ROUND_TRIP_TOL, "{} Ts = {ts} {back:?}: {e:e}", s["name"]);
+            assert!(
+                e <= ROUND_TRIP_TOL,
+                "{} Ts = {ts} {back:?}: {e:e}",
+                s["name"]
+            );
             if e > worst[k] {
                 worst[k] = e;
                 at[k] = format!("{} Ts = {ts:e}", s["name"]);
@@ -100,12 +112,20 @@ fn d2c_inverts_c2d_on_the_reference_systems() {
                 let (n2, d2) = monic(&again);
                 let e = normwise(&n2, &num).max(normwise(&d2, &den));
                 let tol = tf_round_trip_tol(&d, ts);
-                assert!(e <= tol, "{} Ts = {ts} tf {back:?}: {e:e} > {tol:e}", s["name"]);
+                assert!(
+                    e <= tol,
+                    "{} Ts = {ts} tf {back:?}: {e:e} > {tol:e}",
+                    s["name"]
+                );
                 worst_tf = worst_tf.max(e / tol);
                 let (nd, dd) = monic(&d);
                 let (n3, d3) = monic(&again.c2d(ts, there).unwrap());
                 let eb = normwise(&n3, &nd).max(normwise(&d3, &dd));
-                assert!(eb <= BACKWARD_TOL, "{} Ts = {ts} tf {back:?} backward: {eb:e}", s["name"]);
+                assert!(
+                    eb <= BACKWARD_TOL,
+                    "{} Ts = {ts} tf {back:?} backward: {eb:e}",
+                    s["name"]
+                );
                 worst_backward = worst_backward.max(eb);
             }
         }

@@ -22,7 +22,10 @@ const EXACT_TOL: f64 = 1e-13;
 /// Largest |a − b| over the largest |b| (a signal against its reference).
 fn rel_signal(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len(), "lengths");
-    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+    let scale = b
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     a.iter()
         .zip(b)
         .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
@@ -47,7 +50,11 @@ fn discrete_responses_match_python_control() {
         for j in 0..g.n_inputs() {
             let step = sim.step_response(&g, j, t_end).unwrap();
             let imp = sim.impulse_response(&g, j, t_end).unwrap();
-            assert_eq!(step.n_samples(), n_samples, "{name}: samples k Ts up to t_end");
+            assert_eq!(
+                step.n_samples(),
+                n_samples,
+                "{name}: samples k Ts up to t_end"
+            );
             for (i, want) in rows(&case["step"][j]).iter().enumerate() {
                 let e = rel_signal(step.output(i), want);
                 assert!(e <= RESPONSE_TOL, "{name} step u{j} -> y{i}: {e:e}");
@@ -78,7 +85,12 @@ fn discrete_responses_match_python_control() {
             assert!(e <= RESPONSE_TOL, "{name} forced x{i}: {e:e}");
         }
         assert!((r.times()[n_samples - 1] - t_end).abs() <= 4.0 * f64::EPSILON * t_end);
-        assert!(r.times().iter().enumerate().all(|(k, &t)| t == k as f64 * ts));
+        assert!(
+            r.times()
+                .iter()
+                .enumerate()
+                .all(|(k, &t)| t == k as f64 * ts)
+        );
     }
     println!("discrete responses vs python-control: worst {worst:.2e}");
 }
@@ -97,8 +109,15 @@ fn zero_order_hold_is_exact_where_rk4_is_unstable() {
         .unwrap()
         .iter()
         .fold(0.0f64, |w, p| w.max(p.norm()));
-    assert!(h * fastest > 2.79, "RK4 is unstable at this step: h |λ| = {}", h * fastest);
-    let r = Zoh::new(h).unwrap().step_response(&motor, 0, n as f64 * h).unwrap();
+    assert!(
+        h * fastest > 2.79,
+        "RK4 is unstable at this step: h |λ| = {}",
+        h * fastest
+    );
+    let r = Zoh::new(h)
+        .unwrap()
+        .step_response(&motor, 0, n as f64 * h)
+        .unwrap();
     assert_eq!(r.n_samples(), n + 1);
     let want = rows(&m["x"]);
     let mut worst = 0.0f64;
@@ -114,7 +133,10 @@ fn zero_order_hold_is_exact_where_rk4_is_unstable() {
         Err(_) => {}
         Ok(r) => {
             let peak = r.output(0).iter().fold(0.0f64, |w, v| w.max(v.abs()));
-            assert!(peak > 1e6, "RK4 at h |λ| = 10 should blow up, peak {peak:e}");
+            assert!(
+                peak > 1e6,
+                "RK4 at h |λ| = 10 should blow up, peak {peak:e}"
+            );
         }
     }
 }
@@ -128,7 +150,15 @@ fn first_order_hold_is_exact_for_ramps_and_piecewise_linear_inputs() {
     let t_end = n as f64 * h;
     let sim = Foh::new(h).unwrap();
     let ramp = sim
-        .forced_response(&servo, &Ramp { slope: 1.0, start: 0.0 }, &[0.0; 2], t_end)
+        .forced_response(
+            &servo,
+            &Ramp {
+                slope: 1.0,
+                start: 0.0,
+            },
+            &[0.0; 2],
+            t_end,
+        )
         .unwrap();
     let knots_t = vec_f(&m["knots_t"]);
     let knots_v = vec_f(&m["knots_v"]);
@@ -148,7 +178,15 @@ fn first_order_hold_is_exact_for_ramps_and_piecewise_linear_inputs() {
     // the zero-order hold is of first order only for the ramp: visibly off at this step
     let zoh = Zoh::new(h)
         .unwrap()
-        .forced_response(&servo, &Ramp { slope: 1.0, start: 0.0 }, &[0.0; 2], t_end)
+        .forced_response(
+            &servo,
+            &Ramp {
+                slope: 1.0,
+                start: 0.0,
+            },
+            &[0.0; 2],
+            t_end,
+        )
         .unwrap();
     let want: Vec<f64> = rows(&m["ramp_x"]).iter().map(|x| x[1]).collect();
     assert!(rel_signal(zoh.state(1), &want) > 1e-4);
@@ -171,9 +209,18 @@ fn every_method_runs_a_discrete_model_by_its_recursion() {
         phase: 0.3,
     };
     let x0 = [0.2, -0.1];
-    let a = Rk4::new(1e-4).unwrap().forced_response(&g, &u, &x0, t_end).unwrap();
-    let b = Zoh::new(7.0).unwrap().forced_response(&g, &u, &x0, t_end).unwrap();
-    let c = Foh::new(0.01).unwrap().forced_response(&g, &u, &x0, t_end).unwrap();
+    let a = Rk4::new(1e-4)
+        .unwrap()
+        .forced_response(&g, &u, &x0, t_end)
+        .unwrap();
+    let b = Zoh::new(7.0)
+        .unwrap()
+        .forced_response(&g, &u, &x0, t_end)
+        .unwrap();
+    let c = Foh::new(0.01)
+        .unwrap()
+        .forced_response(&g, &u, &x0, t_end)
+        .unwrap();
     assert_eq!(a.n_samples(), 31);
     assert_eq!(a, b);
     assert_eq!(a, c);
@@ -185,7 +232,10 @@ fn every_method_runs_a_discrete_model_by_its_recursion() {
         let t = a.times()[k];
         let uk = (2.0 * t + 0.3).sin();
         let y = (cm * &x)[0] + dm[(0, 0)] * uk;
-        assert!((a.output(0)[k] - y).abs() <= 1e-14 * (1.0 + y.abs()), "k = {k}");
+        assert!(
+            (a.output(0)[k] - y).abs() <= 1e-14 * (1.0 + y.abs()),
+            "k = {k}"
+        );
         x = am * &x + bm.column(0) * uk;
     }
     // the grid of a discrete model: its samples
@@ -208,8 +258,14 @@ fn the_holds_share_the_run_surface() {
     assert_eq!(every.n_samples(), 11);
     assert_eq!(every.output(0)[5], full.output(0)[50]);
     let mut reused = Response::default();
-    sim.run(&g, &StepInput::unit(), &[0.0; 2], 1.0, Record::all().reuse(&mut reused))
-        .unwrap();
+    sim.run(
+        &g,
+        &StepInput::unit(),
+        &[0.0; 2],
+        1.0,
+        Record::all().reuse(&mut reused),
+    )
+    .unwrap();
     assert_eq!(reused, full);
     let mut last = 0.0;
     sim.run(
@@ -227,7 +283,10 @@ fn the_holds_share_the_run_surface() {
         assert!((full.output(0)[k] - want).abs() < 1e-14, "t = {t}");
     }
     // impulse: x(0+) = B, then the free response: 2 e^{−2t} − e^{−t} ... y = C e^{At} B
-    let imp = Foh::new(0.05).unwrap().impulse_response(&g, 0, 1.0).unwrap();
+    let imp = Foh::new(0.05)
+        .unwrap()
+        .impulse_response(&g, 0, 1.0)
+        .unwrap();
     for (k, &t) in imp.times().iter().enumerate() {
         let want = 2.0 * (-t).exp() - (-2.0 * t).exp();
         assert!((imp.output(0)[k] - want).abs() < 1e-14, "t = {t}");
@@ -250,10 +309,13 @@ fn the_holds_share_the_run_surface() {
 fn general_stepper_equals_the_fixed_size_one() {
     let blocks: Vec<StateSpace> = (0..3)
         .map(|k| {
-            TransferFunction::new(&[1.0 + k as f64], &[1.0, 1.0 + 0.5 * k as f64, 2.0 + k as f64])
-                .unwrap()
-                .to_state_space()
-                .unwrap()
+            TransferFunction::new(
+                &[1.0 + k as f64],
+                &[1.0, 1.0 + 0.5 * k as f64, 2.0 + k as f64],
+            )
+            .unwrap()
+            .to_state_space()
+            .unwrap()
         })
         .collect();
     // block-diagonal 6 states, 3 inputs, 3 outputs
@@ -272,10 +334,16 @@ fn general_stepper_equals_the_fixed_size_one() {
         for (k, blk) in blocks.iter().enumerate() {
             let (whole, part) = if sim_foh {
                 let s = Foh::new(0.05).unwrap();
-                (s.step_response(&big, k, 2.0).unwrap(), s.step_response(blk, 0, 2.0).unwrap())
+                (
+                    s.step_response(&big, k, 2.0).unwrap(),
+                    s.step_response(blk, 0, 2.0).unwrap(),
+                )
             } else {
                 let s = Zoh::new(0.05).unwrap();
-                (s.step_response(&big, k, 2.0).unwrap(), s.step_response(blk, 0, 2.0).unwrap())
+                (
+                    s.step_response(&big, k, 2.0).unwrap(),
+                    s.step_response(blk, 0, 2.0).unwrap(),
+                )
             };
             let e = rel_signal(whole.output(k), part.output(0));
             assert!(e < 1e-14, "block {k} (foh: {sim_foh}): {e:e}");

@@ -327,7 +327,11 @@ fn siso_interconnections_match_python_control() {
         let w = vec_f(&case["w"]);
         let results = [
             ("series", g.series(&h).unwrap(), gs.series(&hs).unwrap()),
-            ("parallel", g.parallel(&h).unwrap(), gs.parallel(&hs).unwrap()),
+            (
+                "parallel",
+                g.parallel(&h).unwrap(),
+                gs.parallel(&hs).unwrap(),
+            ),
             (
                 "feedback_negative",
                 g.feedback(&h).unwrap(),
