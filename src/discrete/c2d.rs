@@ -15,10 +15,10 @@ use crate::poly::Poly;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
-/// `e^{M}`, or the error saying that sampling `what` overflowed.
+/// `e^{M}` for `M` scaled by the sample time (or step) `ts`, or the error saying it overflows.
 fn exp_or_err(m: &DMatrix<f64>, ts: f64) -> Result<DMatrix<f64>> {
     expm(m).ok_or_else(|| Error::InvalidParameter {
-        name: "sample time Ts".into(),
+        name: "sample time Ts (or step h)".into(),
         value: ts,
         reason: "e^{A Ts} overflows f64 (an unstable model sampled too slowly)".into(),
     })

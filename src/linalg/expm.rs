@@ -8,8 +8,9 @@
 //! diagonally balanced similar matrix `T⁻¹ M T` (`T` a diagonal of powers of two, so the
 //! similarity is exact): `e^M = T e^{T⁻¹ M T} T⁻¹`. Balancing lowers the norm the scaling
 //! step sees and keeps the small entries of badly scaled models (the dc motor's `A` spans
-//! 1e-1 … 1e4) relatively accurate. Measured against 50-digit references (mpmath) on the
-//! reference systems of `tests/data/gen_discrete.py`: within 4e-15 normwise relative.
+//! 1e-1 … 1e4) relatively accurate. Measured against 40-digit references (mpmath) on the 72
+//! zero-order holds of `tests/data/discrete.json`: within 4e-16 normwise relative (scipy's
+//! `expm`, unbalanced: 2.3e-15).
 //!
 //! **Logarithm.** Inverse scaling and squaring (Kenney & Laub; Higham, *Functions of
 //! Matrices*, SIAM 2008, §11.5) on the balanced similar matrix: square roots `M ← M^{1/2}` by the product form of the

@@ -124,9 +124,10 @@ macro_rules! hold_common {
 hold_common!(Zoh);
 hold_common!(Foh);
 
-/// The step of a run on `grid` (1 for an empty run, whose matrices are never used).
-fn step_of(grid: &Grid) -> f64 {
-    if grid.n_steps == 0 { 1.0 } else { grid.dt() }
+/// The step of a run on `grid` (the method's `h` for an empty run, whose matrices are never
+/// used).
+fn step_of(grid: &Grid, h: f64) -> f64 {
+    if grid.n_steps == 0 { h } else { grid.dt() }
 }
 
 impl Zoh {
@@ -136,7 +137,7 @@ impl Zoh {
         start: Start<'_, I>,
         sink: &mut K,
     ) -> Result<()> {
-        let (phi, gamma) = zoh_blocks(model.a(), model.b(), step_of(start.grid))?;
+        let (phi, gamma) = zoh_blocks(model.a(), model.b(), step_of(start.grid, self.h))?;
         let r = Recursion {
             phi: &phi,
             g0: &gamma,
@@ -155,7 +156,7 @@ impl Foh {
         start: Start<'_, I>,
         sink: &mut K,
     ) -> Result<()> {
-        let (phi, gamma, gamma1) = foh_blocks(model.a(), model.b(), step_of(start.grid))?;
+        let (phi, gamma, gamma1) = foh_blocks(model.a(), model.b(), step_of(start.grid, self.h))?;
         let g0 = &gamma - &gamma1;
         let r = Recursion {
             phi: &phi,

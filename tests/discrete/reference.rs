@@ -9,12 +9,14 @@ use dynsys::prelude::*;
 use serde_json::Value;
 
 /// The accuracy target for sampled models against python-control: 1e-12 normwise
-/// relative per matrix (and per coefficient vector). Measured: below 5e-15 (see the printed
-/// maxima); two rounding-level implementations of the same formulas.
+/// relative per matrix (and per coefficient vector). Measured: below 3e-15 for the matrices,
+/// 9e-15 for the transfer functions against 40 digits (see the printed maxima): two
+/// rounding-level implementations of the same formulas.
 const TOL: f64 = 1e-12;
 
 /// dynsys's zero-order hold against 40-digit values (mpmath): the balanced Padé exponential
-/// is accurate to a few ulp normwise; 1e-13 leaves a margin of 30×. Measured: below 4e-15.
+/// is accurate to a few ulp normwise; 1e-13 leaves a margin of 250×. Measured: 4e-16 (scipy's
+/// expm: 2.3e-15).
 const EXACT_TOL: f64 = 1e-13;
 
 /// The method of the data's name (`prewarp` at the case's frequency).

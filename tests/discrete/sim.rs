@@ -10,13 +10,14 @@ use serde_json::Value;
 
 /// Discrete responses against python-control's (the same recursion, the same order of
 /// operations up to the matrix–vector products): 1e-12 relative to the largest output, the
-/// issue's target. Measured: below 1e-14.
+/// issue's target. Measured: 3.2e-15.
 const RESPONSE_TOL: f64 = 1e-12;
 
 /// The exact holds against the matrix-exponential solution (one exponential per sample
 /// time, scipy): the stepper multiplies by `e^{A h}` k times, which adds a few ulp a step
 /// relative to the state's size; 1e-13 relative to the largest state over 200 steps is the
-/// issue's target. Measured: 2e-15.
+/// issue's target. Measured: 1.9e-14 (zero-order hold, stiff motor), 1.9e-15 (first-order
+/// hold).
 const EXACT_TOL: f64 = 1e-13;
 
 /// Largest |a − b| over the largest |b| (a signal against its reference).
