@@ -13,8 +13,9 @@
 //! `expm`, unbalanced: 2.3e-15).
 //!
 //! **Logarithm.** Inverse scaling and squaring (Kenney & Laub; Higham, *Functions of
-//! Matrices*, SIAM 2008, §11.5) on the balanced similar matrix: square roots `M ← M^{1/2}` by the product form of the
-//! Denman–Beavers iteration with determinant scaling (ibid. (6.29)) until `‖M − I‖₁ ≤ 1/4`,
+//! Matrices*, SIAM 2008, §11.5) on the balanced similar matrix: square roots `M ← M^{1/2}`
+//! by the product form of the Denman–Beavers iteration with determinant scaling (ibid.
+//! (6.29)) until `‖M − I‖₁ ≤ 1/4`,
 //! then the `[8/8]` Padé approximant of `log(I + X)` as the 8-point Gauss–Legendre rule of
 //! `log(I + X) = ∫₀¹ X (I + t X)⁻¹ dt` (ibid. (11.18); its error at `‖X‖ = 1/4` is below the
 //! unit roundoff, Table 11.1: θ₈ = 0.34), times `2^k` for `k` square roots. The caller makes
