@@ -15,7 +15,8 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
-//! | Lyapunov equations, Gramians | [`structure`] |
+//! | controllability, observability, Lyapunov and Riccati equations, Gramians, zeros, zero-pole-gain form, minimal realisations, balanced reduction | [`structure`] |
+//! | pole placement, LQR, Kalman gains, state-feedback loops around linear and nonlinear models | [`design`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229); the exact zero- and first-order-hold steppers [`Zoh`](sim::Zoh), [`Foh`](sim::Foh) | [`sim`] |
 //! | sampled time: discrete models (a [`TimeDomain`] on every model), `c2d` / `d2c` (zoh, foh, Tustin, prewarping, matched, impulse invariance), discrete delays `z^{-k}` | [`discrete`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
@@ -59,8 +60,8 @@
 //! with its reason) ← [`poly`] ← `lti` ([`FeedbackSign`]) ← [`tf`], [`ss`] ← the tf ↔ ss
 //! conversions (one file) ← the one interconnection routine (stacked blocks wired by
 //! `u = M y + N w`, behind [`connect`] and the delay model's series/parallel/feedback)
-//! ← [`analysis`] ← [`sim`] ← [`linearize`], [`delay`], [`connect`], [`sfg`] ← [`models`],
-//! [`units`]. Every simulation goes through one RK4 stage kernel and one time-loop driver (see
+//! ← [`analysis`] ← [`structure`] ← [`sim`] ← [`design`], [`linearize`], [`delay`],
+//! [`connect`], [`sfg`] ← [`models`], [`units`]. Every simulation goes through one RK4 stage kernel and one time-loop driver (see
 //! [`sim`]); what runs is [`sim::Simulate`]: a [`StateSpace`], any [`sim::Dynamics`] model, a
 //! [`delay::DelayedSystem`].
 //!
@@ -83,11 +84,12 @@
 // in the order the files build on each other (no file imports one above it):
 // error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis, discrete
 //       <- structure <- sim
-//       <- linearize, delay, connect, sfg <- models, units
+//       <- design, linearize, delay, connect, sfg <- models, units
 pub mod analysis;
 pub mod connect;
 mod conversions;
 pub mod delay;
+pub mod design;
 pub mod discrete;
 pub mod error;
 mod interconnect;

@@ -318,3 +318,45 @@ fn the_domain_round_trips_through_serde_and_is_validated() {
     assert_eq!(dom, TimeDomain::Discrete { ts: 0.5 });
     assert!(serde_json::from_str::<TimeDomain>(r#"{"Discrete":{"ts":0.0}}"#).is_err());
 }
+
+/// The structure and design tools keep a discrete model discrete (minreal, state feedback),
+/// or refuse what they compute for continuous time only (the Gramians of `gram` and the
+/// reductions built on them), instead of reading a difference equation as a differential one.
+#[test]
+fn structure_and_design_keep_or_refuse_the_domain() {
+    use dynsys::design::{dlqr, state_feedback};
+    use dynsys::structure::{Gramian, gram, hsvd};
+    let ts = 0.1;
+    let d = TransferFunction::new(&[1.0], &[1.0, 3.0, 2.0])
+        .unwrap()
+        .c2d(ts, C2d::Zoh)
+        .unwrap()
+        .to_state_space()
+        .unwrap();
+    // a duplicated part cancels and the rest stays sampled
+    let twice = d.parallel(&d).unwrap();
+    let min = twice.minreal().unwrap();
+    assert_eq!(
+        (min.system.n_states(), min.system.sample_time()),
+        (2, Some(ts))
+    );
+    let tf = d.transfer_function(0, 0).unwrap();
+    let cancelled = (&tf
+        * &TransferFunction::new_discrete(&[1.0, -0.5], &[1.0, -0.5], ts).unwrap())
+        .minreal()
+        .unwrap();
+    assert_eq!(cancelled.system.sample_time(), Some(ts));
+    // discrete LQR on the sampled model, closed in z: stable inside the unit circle
+    let (q, r) = (DMatrix::identity(2, 2), DMatrix::identity(1, 1));
+    let k = dlqr(d.a(), d.b(), &q, &r).unwrap().gain;
+    let closed = state_feedback(&d, &k).unwrap();
+    assert_eq!(closed.sample_time(), Some(ts));
+    assert!(closed.is_stable().unwrap());
+    // the continuous-time Gramians refuse a discrete model
+    for e in [
+        gram(&d, Gramian::Controllability).unwrap_err(),
+        hsvd(&d).unwrap_err(),
+    ] {
+        assert!(e.to_string().contains("dlyap"), "{e}");
+    }
+}
