@@ -331,7 +331,7 @@ fn diagram(dir: &std::path::Path) -> Result<Reduced, Box<dyn std::error::Error>>
     );
     // the same loop with transfer-function arithmetic: the factors show up in the degree
     let h = 0.5 * &sensor + 0.5 * &sensor;
-    let open = lead.series(&g);
+    let open = lead.series(&g)?;
     let closed_tf = open.feedback(&h)?;
     let cancelled = closed_tf.minreal()?;
     println!(

@@ -29,12 +29,13 @@ use crate::ss::StateSpace;
 /// ```
 pub fn state_feedback(sys: &StateSpace, k: &DMatrix<f64>) -> Result<StateSpace> {
     check_gain(k, sys.n_inputs(), sys.n_states())?;
-    StateSpace::new(
+    Ok(StateSpace::new(
         sys.a() - sys.b() * k,
         sys.b().clone(),
         sys.c() - sys.d() * k,
         sys.d().clone(),
-    )
+    )?
+    .in_domain(sys.domain()))
 }
 
 fn check_gain(k: &DMatrix<f64>, m: usize, n: usize) -> Result<()> {

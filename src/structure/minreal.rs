@@ -97,7 +97,7 @@ fn controllable_part(
     let k = st.n_controllable;
     let (a, b) = st.controllable();
     let c = (sys.c() * &st.transform).columns(0, k).into_owned();
-    StateSpace::new(a, b, c, sys.d().clone())
+    Ok(StateSpace::new(a, b, c, sys.d().clone())?.in_domain(sys.domain()))
 }
 
 fn finish(
@@ -114,7 +114,7 @@ fn finish(
     let a = obsv.a.transpose().view((0, 0), (k, k)).into_owned();
     let b = (q2.transpose() * part.b()).rows(0, k).into_owned();
     let c = obsv.b.transpose().columns(0, k).into_owned();
-    let system = StateSpace::new(a, b, c, sys.d().clone())?;
+    let system = StateSpace::new(a, b, c, sys.d().clone())?.in_domain(sys.domain());
     Ok(MinimalRealization {
         system,
         uncontrollable,
@@ -161,7 +161,7 @@ impl TransferFunction {
         self.check()?;
         if self.num().is_zero() {
             return Ok(PoleZeroCancellation {
-                system: TransferFunction::new(&[0.0], &[1.0])?,
+                system: TransferFunction::new(&[0.0], &[1.0])?.in_domain(self.domain()),
                 cancelled: Vec::new(),
             });
         }
@@ -219,6 +219,7 @@ impl TransferFunction {
             },
             other => other,
         })?;
+        let system = system.in_domain(self.domain());
         Ok(PoleZeroCancellation {
             system,
             cancelled: common,
