@@ -1,13 +1,12 @@
 //! Characterisation of LTI models: natural frequency and damping of every pole (`damp`),
-//! time constants of first-order factors, steady-state gains, and frequency-response helpers
-//! (Bode data).
+//! time constants of first-order factors and steady-state gains. Frequency-domain analysis
+//! (Bode data, margins, norms) is in [`freq`](crate::freq).
 
 use nalgebra::{DMatrix, FullPivLU};
 use num_complex::Complex64;
 
 use crate::error::{Error, Result};
 use crate::linalg::condition::well_conditioned;
-use crate::linalg::phase::unwrap;
 use crate::poly::Poly;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
@@ -117,29 +116,6 @@ pub fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     }
 }
 
-/// Magnitude (dB) and phase (degrees, unwrapped) of a frequency response.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Bode {
-    /// Frequencies ω (rad/s).
-    pub w: Vec<f64>,
-    /// `20 log10 |G(jω)|`.
-    pub magnitude_db: Vec<f64>,
-    /// `arg G(jω)` in degrees, unwrapped along ω (no jumps of 360°).
-    pub phase_deg: Vec<f64>,
-}
-
-/// Bode data of a frequency response `g` taken at `w`.
-pub fn bode_from_response(w: &[f64], g: &[Complex64]) -> Bode {
-    let magnitude_db = g.iter().map(|z| 20.0 * z.norm().log10()).collect();
-    let mut phase_deg: Vec<f64> = g.iter().map(|z| z.arg().to_degrees()).collect();
-    unwrap(&mut phase_deg, 360.0);
-    Bode {
-        w: w.to_vec(),
-        magnitude_db,
-        phase_deg,
-    }
-}
-
 impl TransferFunction {
     /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]).
     ///
@@ -163,11 +139,6 @@ impl TransferFunction {
     /// As [`TransferFunction::poles`].
     pub fn time_constants(&self) -> Result<Vec<f64>> {
         Ok(time_constants(&self.poles()?))
-    }
-
-    /// Bode data at `w`.
-    pub fn bode(&self, w: &[f64]) -> Bode {
-        bode_from_response(w, &self.freq_response(w))
     }
 }
 
@@ -232,15 +203,5 @@ mod tests {
             time_constants(&[Complex64::new(0.0, 0.0)]),
             Vec::<f64>::new()
         );
-    }
-
-    #[test]
-    fn phase_unwraps() {
-        // triple integrator-like phase: -270 degrees must not wrap to +90
-        let g = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
-        let w = logspace(-2.0, 3.0, 200);
-        let b = g.bode(&w);
-        assert!((b.phase_deg.last().unwrap() + 270.0).abs() < 1.0);
-        assert!(b.phase_deg.windows(2).all(|p| p[1] <= p[0] + 1e-9));
     }
 }

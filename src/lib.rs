@@ -74,6 +74,7 @@ pub mod connect;
 mod conversions;
 pub mod delay;
 pub mod error;
+pub mod freq;
 mod interconnect;
 mod linalg;
 pub mod linearize;
