@@ -259,7 +259,7 @@ fn roots_of(h: &impl Fn(f64) -> f64, scan_w: &[f64], hs: &[f64], seeds: &[f64]) 
         let (ha, hb) = (hs[k - 1], hs[k]);
         if ha.is_finite() && hb.is_finite() && (ha > 0.0) != (hb > 0.0) {
             out.push(brent_root(h, a, b, ha, hb));
-        } else if hb == 0.0 {
+        } else if hb == 0.0 && ha != 0.0 {
             out.push(b);
         }
     }
@@ -303,7 +303,13 @@ pub(crate) fn real_axis_crossings(ch: &Channel, scan: &Scan) -> Vec<f64> {
         Some(g) => {
             let (nr, ni) = poly_jw(g.num());
             let (dr, di) = poly_jw(g.den());
-            real_seeds(&(&(&ni * &dr) - &(&nr * &di)))
+            let q = &(&ni * &dr) - &(&nr * &di);
+            if q.is_zero() {
+                // G(jω) is real at every ω: the curve lies on the real axis and crosses it
+                // nowhere (python-control finds no crossing either)
+                return vec![];
+            }
+            real_seeds(&q)
         }
         None => vec![],
     };

@@ -65,6 +65,15 @@ fn balanced(g: &StateSpace) -> Result<StateSpace> {
     StateSpace::new(a, b, c, g.d().clone())
 }
 
+/// `G(s)` of a transfer function, infinite (not NaN) at a pole.
+fn tf_eval(g: &TransferFunction, s: Complex64) -> Complex64 {
+    let d = g.den().eval_complex(s);
+    if d.norm() == 0.0 {
+        return Complex64::new(f64::INFINITY, 0.0);
+    }
+    g.num().eval_complex(s) / d
+}
+
 /// A model as the frequency-domain functions see it.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -100,20 +109,20 @@ impl Model {
     /// The transfer matrix at a complex `s` (outputs × inputs).
     pub fn eval(&self, s: Complex64) -> DMatrix<Complex64> {
         match &self.kind {
-            Kind::Tf(g) => DMatrix::from_element(1, 1, g.eval(s)),
+            Kind::Tf(g) => DMatrix::from_element(1, 1, tf_eval(g, s)),
             Kind::Ss(g) => g.eval(s),
             Kind::Delayed(g) => g.eval(s),
         }
     }
 
-    /// The realisation of a rational model (a proper transfer function realised); `None` for a
-    /// model with delays.
+    /// The realisation of a rational model (a proper transfer function realised, balanced);
+    /// `None` for a model with delays.
     ///
     /// # Errors
     /// [`Error::Improper`] for an improper transfer function.
     pub fn state_space(&self) -> Result<Option<StateSpace>> {
         match &self.kind {
-            Kind::Tf(g) => Ok(Some(g.to_state_space()?)),
+            Kind::Tf(g) => Ok(Some(balanced(&g.to_state_space()?)?)),
             Kind::Ss(g) => Ok(Some(g.clone())),
             Kind::Delayed(_) => Ok(None),
         }
@@ -216,7 +225,7 @@ impl Channel {
     /// `G(s)` at a complex `s` (infinite at a pole).
     pub fn eval(&self, s: Complex64) -> Complex64 {
         match &self.kind {
-            ChannelKind::Tf(g) => g.eval(s),
+            ChannelKind::Tf(g) => tf_eval(g, s),
             ChannelKind::Ss { ss, .. } => ss.eval(s)[(0, 0)],
             ChannelKind::Delayed {
                 sys, output, input, ..

@@ -90,6 +90,11 @@ fn lowest(p: &Poly) -> f64 {
         .unwrap_or(1.0)
 }
 
+/// A root is on the imaginary axis when its real part is below `1e-12` of its magnitude: a
+/// computed root of `s² + 4` may come out `±1e-16` off the axis, on either side, which would
+/// decide the direction of its half turn by rounding.
+const ON_AXIS: f64 = 1e-12;
+
 /// `arg(1 − jω/r)`, continuous in ω ≥ 0; `π/2` for a root at the origin; for a root on the
 /// imaginary axis the limit from the left half-plane (a step of π at `ω = |Im r|` for the root
 /// with positive imaginary part, half of it at the root).
@@ -97,7 +102,7 @@ fn term(r: Complex64, w: f64) -> f64 {
     if r.re == 0.0 && r.im == 0.0 {
         return FRAC_PI_2;
     }
-    if r.re == 0.0 {
+    if r.re.abs() <= ON_AXIS * r.norm() {
         if r.im < 0.0 {
             return 0.0;
         }
