@@ -9,7 +9,7 @@
 //! * for a rational channel `N/D`, **polynomials in ω** whose real positive roots are every
 //!   candidate (python-control's method, `margins.py`): `|N(jω)|² − ℓ²|D(jω)|²` for the level
 //!   `ℓ`, `Im N(jω) conj D(jω)` for the real axis, the derivative of `|N + D|²/|D|²` for the
-//!   distance to −1. Their roots, computed in f64 from squared coefficients, are seeds only:
+//!   distance to −1 (up to order 12). Their roots, computed in f64 from squared coefficients, are seeds only:
 //!   each is bracketed and refined on the response itself.
 //!
 //! Every root is then polished by Brent's method on a smooth function of the response
@@ -21,6 +21,7 @@ use super::grid::{channel_roots, grid_from_features};
 use super::model::Channel;
 use super::solve::{bracket_around, brent_max, brent_root};
 use crate::error::Result;
+use crate::linalg::balance::power_of_two_below;
 use crate::poly::Poly;
 
 /// Largest phase change between two samples of a scan (22.5°): a crossing of the negative real
@@ -54,6 +55,12 @@ const SETTLED: f64 = 1e-3;
 /// magnitude: simple real roots come out real to `1e-15`, double ones (tangencies) to `√ε`;
 /// a spurious seed costs only a failed bracket.
 const REAL_SEED: f64 = 1e-6;
+
+/// The stationary points of `|1 + G|²` are seeded from their polynomial (degree `4n` in ω,
+/// `2n` in ω²) for loops up to order 12, where its companion matrix is still cheap and its
+/// roots meaningful; beyond, from the scan's local minima alone, which the scan's resolution of
+/// the phase (22.5° a step) and the gain (4.3 dB a step) keeps apart.
+const MAX_STATIONARY_ORDER: usize = 12;
 
 /// Two refined roots within `1e-10` relative are one crossing found twice (by the scan and by a
 /// seed); refined roots are good to `4 ε`.
@@ -227,12 +234,70 @@ fn poly_jw(p: &Poly) -> (Poly, Poly) {
     (Poly::from_vec_unchecked(re), Poly::from_vec_unchecked(im))
 }
 
-/// The real roots `ω ≥ 0` of a seed polynomial (absolute values of its real roots; none for the
-/// zero polynomial or when its roots cannot be computed).
+/// The real roots `ω ≥ 0` of a seed polynomial (none for the zero polynomial or when its roots
+/// cannot be computed).
+///
+/// The polynomials of the [module docs](self) are even or odd in ω (`p(−ω) = ±p(ω)`, as
+/// `|N(jω)|²` is): an odd one loses its root at 0, and an even one is a polynomial in
+/// `x = ω²` of half the degree, whose positive real roots are `ω²`. That polynomial is
+/// scaled, `x = σ y` with `σ` the power of two nearest `|r0/rn|^{1/n}`, so its coefficients —
+/// spread over dozens of decades for a loop whose poles span a few — are balanced before the
+/// companion matrix sees them.
 fn real_seeds(p: &Poly) -> Vec<f64> {
     if p.is_zero() || p.degree() == 0 {
         return vec![];
     }
+    let c = p.coeffs();
+    let n = p.degree();
+    let power = |i: usize| n - i;
+    let odd = c
+        .iter()
+        .enumerate()
+        .all(|(i, v)| *v == 0.0 || power(i) % 2 == 1);
+    let even = c
+        .iter()
+        .enumerate()
+        .all(|(i, v)| *v == 0.0 || power(i) % 2 == 0);
+    if !(odd || even) {
+        return general_real_seeds(p);
+    }
+    // coefficients of x^k, highest first: from the powers ω^(2k) (even) or ω^(2k+1) (odd)
+    let shift = usize::from(odd);
+    let mut x: Vec<f64> = c
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| (power(*i) + shift) % 2 == 0 && power(*i) >= shift)
+        .map(|(_, v)| *v)
+        .collect();
+    while x.len() > 1 && *x.last().unwrap_or(&1.0) == 0.0 {
+        // roots at x = 0 (ω = 0): not crossings at positive frequencies
+        x.pop();
+    }
+    let m = x.len() - 1;
+    if m == 0 {
+        return vec![];
+    }
+    let sigma = power_of_two(((x[m] / x[0]).abs()).powf(1.0 / m as f64));
+    let scaled: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v * sigma.powi((m - i) as i32))
+        .collect();
+    let Ok(q) = Poly::new(&scaled) else {
+        return vec![];
+    };
+    let Ok(r) = q.roots() else {
+        return vec![];
+    };
+    r.iter()
+        .filter(|z| z.re > 0.0 && z.im.abs() <= REAL_SEED * z.norm())
+        .map(|z| (z.re * sigma).sqrt())
+        .filter(|w| w.is_finite())
+        .collect()
+}
+
+/// The real roots of a polynomial without parity (absolute values).
+fn general_real_seeds(p: &Poly) -> Vec<f64> {
     let Ok(r) = p.roots() else {
         return vec![];
     };
@@ -241,6 +306,15 @@ fn real_seeds(p: &Poly) -> Vec<f64> {
         .map(|z| z.re.abs())
         .filter(|x| x.is_finite())
         .collect()
+}
+
+/// The power of two nearest `x` (1 for zero or non-finite `x`): scaling by it is exact.
+fn power_of_two(x: f64) -> f64 {
+    if x.is_finite() && x > 0.0 {
+        power_of_two_below(x * std::f64::consts::SQRT_2)
+    } else {
+        1.0
+    }
 }
 
 /// Sorted, with roots within [`SAME_ROOT`] merged.
@@ -367,7 +441,9 @@ pub(crate) fn closest_to_minus_one(ch: &Channel, scan: &Scan) -> (f64, f64) {
     for k in 1..n {
         let left = ds[k - 1];
         let right = if k + 1 < n { ds[k + 1] } else { f64::INFINITY };
-        if ds[k] <= left && ds[k] <= right {
+        // strictly below the left neighbour: a flat stretch (|1 + G| = 1 to rounding far
+        // above the features) is not a row of minima
+        if ds[k] < left && ds[k] <= right {
             let hi = if k + 1 < n { scan.w[k + 1] } else { scan.w[k] };
             let (w, _) = brent_max(|w| -d(w), scan.w[k - 1], hi);
             // at a flat minimum rounding decides between nearby values: the polished
@@ -375,7 +451,10 @@ pub(crate) fn closest_to_minus_one(ch: &Channel, scan: &Scan) -> (f64, f64) {
             consider(polish(w));
         }
     }
-    if let Some(g) = ch.rational() {
+    if let Some(g) = ch
+        .rational()
+        .filter(|g| g.den().degree() <= MAX_STATIONARY_ORDER)
+    {
         let (nr, ni) = poly_jw(g.num());
         let (dr, di) = poly_jw(g.den());
         let (sr, si) = (&nr + &dr, &ni + &di);

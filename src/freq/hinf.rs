@@ -16,9 +16,10 @@
 //! `dσ_max/dω = Re(uᴴ dG/dω v)`, `dG/dω = −j C (jωI − A)⁻² B` (Brent's method), so the norm is
 //! `σ_max` at that frequency, to rounding, and the frequency to about `1e-12` relative.
 //!
-//! A model with delays has no such Hamiltonian: its peak is the largest `σ_max` on the scan of
-//! [`crossings`](super::crossings) (bisected until no step turns the response by more than
-//! 22.5°), refined by Brent's search (frequency to `√ε`).
+//! A model with delays has no such Hamiltonian: its peak is the largest `σ_max` on the
+//! automatic grid extended by a decade (two beyond the features and the delays' corner `1/T`),
+//! spaced so that no step lets a delay turn the phase by more than 22.5°, refined by Brent's
+//! search (frequency to `√ε`).
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -275,14 +276,15 @@ fn sampled_peak(model: &Model) -> Result<Peak> {
     let t = model.total_delay();
     let extra = if t > 0.0 { vec![1.0 / t] } else { vec![] };
     let grid = grid_from_features(&roots, &extra);
-    let top = grid.last().copied().unwrap_or(10.0) * 1e3;
-    // grid up to three decades beyond the features, no step turning a delay by over 22.5°
+    let top = grid.last().copied().unwrap_or(10.0) * 10.0;
+    // the grid and one more decade (two beyond the features and the delays' corner 1/T), no
+    // step turning a delay by over 22.5°
     let mut w = vec![0.0];
     let mut base = grid.clone();
     base.extend(crate::analysis::logspace(
         grid.last().copied().unwrap_or(10.0).log10(),
         top.log10(),
-        301,
+        101,
     ));
     base.sort_by(f64::total_cmp);
     let max_step = if t > 0.0 {

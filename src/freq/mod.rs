@@ -44,7 +44,7 @@
 //! ```
 //!
 //! ## Files
-//! `model` (what is evaluated), `grid` (grid checks, the automatic grid), `solve` (Brent's
+//! `model` (what is evaluated), `hessenberg` (fast evaluation of a realisation), `grid` (grid checks, the automatic grid), `solve` (Brent's
 //! root finding and maximisation), `phase` (continuous phase), `bode`, `crossings` (every root
 //! on the frequency axis), `nyquist`, `margins`, `bandwidth`, `hinf` (peak gain, H∞), `h2`
 //! (H2 from the Gramian), `sensitivity`, `root_locus`.
@@ -58,6 +58,7 @@ mod bode;
 mod crossings;
 mod grid;
 mod h2;
+mod hessenberg;
 mod hinf;
 mod margins;
 pub(crate) mod model;

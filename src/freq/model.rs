@@ -12,6 +12,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use super::hessenberg::Hessenberg;
 use crate::delay::DelayedSystem;
 use crate::error::{Error, Result};
 use crate::linalg::balance::balanced_similarity;
@@ -38,17 +39,53 @@ impl FreqModel for TransferFunction {
 
 impl FreqModel for StateSpace {
     fn freq_model(&self) -> Result<Model> {
+        let g = balanced(self)?;
+        let h = Hessenberg::of(&g);
         Ok(Model {
-            kind: Kind::Ss(balanced(self)?),
+            kind: Kind::Ss(g, h),
         })
     }
 }
 
 impl FreqModel for DelayedSystem {
     fn freq_model(&self) -> Result<Model> {
+        let core = Hessenberg::of(&balanced(self.core())?);
         Ok(Model {
-            kind: Kind::Delayed(self.clone()),
+            kind: Kind::Delayed(Box::new(Delayed {
+                sys: self.clone(),
+                core,
+            })),
         })
+    }
+}
+
+/// A delay model with its core ready for evaluation.
+#[derive(Debug, Clone)]
+struct Delayed {
+    sys: DelayedSystem,
+    core: Hessenberg,
+}
+
+impl Delayed {
+    /// The transfer matrix with the exact delays, `P11 + P12 Δ (I − P22 Δ)⁻¹ P21`,
+    /// `Δ = diag(e^{−τ_i s})` (as [`DelayedSystem::eval`], on the Hessenberg core).
+    fn eval(&self, s: Complex64) -> DMatrix<Complex64> {
+        let sys = &self.sys;
+        let (m, p, q) = (sys.n_inputs(), sys.n_outputs(), sys.n_delays());
+        let g = self.core.eval(s);
+        let p11 = g.view((0, 0), (p, m)).into_owned();
+        if q == 0 {
+            return p11;
+        }
+        let delta: Vec<Complex64> = sys.delays().iter().map(|t| (-s * *t).exp()).collect();
+        let p12d = DMatrix::from_fn(p, q, |i, j| g[(i, m + j)] * delta[j]);
+        let p22d = DMatrix::from_fn(q, q, |i, j| g[(p + i, m + j)] * delta[j]);
+        let p21 = g.view((p, 0), (q, m)).into_owned();
+        let e = DMatrix::<Complex64>::identity(q, q) - p22d;
+        match e.lu().solve(&p21) {
+            Some(x) if x.iter().all(|v| v.is_finite()) => p11 + p12d * x,
+            _ => DMatrix::from_element(p, m, Complex64::new(f64::INFINITY, 0.0)),
+        }
     }
 }
 
@@ -83,8 +120,8 @@ pub struct Model {
 #[derive(Debug, Clone)]
 enum Kind {
     Tf(TransferFunction),
-    Ss(StateSpace),
-    Delayed(DelayedSystem),
+    Ss(StateSpace, Hessenberg),
+    Delayed(Box<Delayed>),
 }
 
 impl Model {
@@ -92,8 +129,8 @@ impl Model {
     pub fn n_outputs(&self) -> usize {
         match &self.kind {
             Kind::Tf(_) => 1,
-            Kind::Ss(g) => g.n_outputs(),
-            Kind::Delayed(g) => g.n_outputs(),
+            Kind::Ss(g, _) => g.n_outputs(),
+            Kind::Delayed(g) => g.sys.n_outputs(),
         }
     }
 
@@ -101,8 +138,8 @@ impl Model {
     pub fn n_inputs(&self) -> usize {
         match &self.kind {
             Kind::Tf(_) => 1,
-            Kind::Ss(g) => g.n_inputs(),
-            Kind::Delayed(g) => g.n_inputs(),
+            Kind::Ss(g, _) => g.n_inputs(),
+            Kind::Delayed(g) => g.sys.n_inputs(),
         }
     }
 
@@ -110,7 +147,7 @@ impl Model {
     pub fn eval(&self, s: Complex64) -> DMatrix<Complex64> {
         match &self.kind {
             Kind::Tf(g) => DMatrix::from_element(1, 1, tf_eval(g, s)),
-            Kind::Ss(g) => g.eval(s),
+            Kind::Ss(_, h) => h.eval(s),
             Kind::Delayed(g) => g.eval(s),
         }
     }
@@ -123,7 +160,7 @@ impl Model {
     pub fn state_space(&self) -> Result<Option<StateSpace>> {
         match &self.kind {
             Kind::Tf(g) => Ok(Some(balanced(&g.to_state_space()?)?)),
-            Kind::Ss(g) => Ok(Some(g.clone())),
+            Kind::Ss(g, _) => Ok(Some(g.clone())),
             Kind::Delayed(_) => Ok(None),
         }
     }
@@ -136,8 +173,8 @@ impl Model {
     pub fn poles(&self) -> Result<Vec<Complex64>> {
         match &self.kind {
             Kind::Tf(g) => g.poles(),
-            Kind::Ss(g) => g.poles(),
-            Kind::Delayed(g) => g.core().poles(),
+            Kind::Ss(g, _) => g.poles(),
+            Kind::Delayed(g) => g.sys.core().poles(),
         }
     }
 
@@ -145,7 +182,7 @@ impl Model {
     /// turn the phase, `|d arg / dω| ≤ Σ τ_i` for a delay in series.
     pub fn total_delay(&self) -> f64 {
         match &self.kind {
-            Kind::Delayed(g) => g.delays().iter().sum(),
+            Kind::Delayed(g) => g.sys.delays().iter().sum(),
             _ => 0.0,
         }
     }
@@ -161,13 +198,14 @@ impl Model {
         crate::error::check_index("input", input, self.n_inputs())?;
         let kind = match &self.kind {
             Kind::Tf(g) => ChannelKind::Tf(g.clone()),
-            Kind::Ss(g) => {
+            Kind::Ss(g, _) => {
                 let ss = g.select_outputs(&[output])?.select_inputs(&[input])?;
                 let tf = ss.transfer_function(0, 0)?;
-                ChannelKind::Ss { ss, tf }
+                let hess = Hessenberg::of(&ss);
+                ChannelKind::Ss { ss, hess, tf }
             }
             Kind::Delayed(g) => {
-                let delay_free = g.pade(0)?.transfer_function(output, input)?;
+                let delay_free = g.sys.pade(0)?.transfer_function(output, input)?;
                 ChannelKind::Delayed {
                     sys: g.clone(),
                     output,
@@ -211,10 +249,11 @@ enum ChannelKind {
     Tf(TransferFunction),
     Ss {
         ss: StateSpace,
+        hess: Hessenberg,
         tf: TransferFunction,
     },
     Delayed {
-        sys: DelayedSystem,
+        sys: Box<Delayed>,
         output: usize,
         input: usize,
         delay_free: TransferFunction,
@@ -226,7 +265,7 @@ impl Channel {
     pub fn eval(&self, s: Complex64) -> Complex64 {
         match &self.kind {
             ChannelKind::Tf(g) => tf_eval(g, s),
-            ChannelKind::Ss { ss, .. } => ss.eval(s)[(0, 0)],
+            ChannelKind::Ss { hess, .. } => hess.eval(s)[(0, 0)],
             ChannelKind::Delayed {
                 sys, output, input, ..
             } => sys.eval(s)[(*output, *input)],
@@ -260,7 +299,7 @@ impl Channel {
     /// The sum of the model's delays (0 for a rational channel).
     pub fn total_delay(&self) -> f64 {
         match &self.kind {
-            ChannelKind::Delayed { sys, .. } => sys.delays().iter().sum(),
+            ChannelKind::Delayed { sys, .. } => sys.sys.delays().iter().sum(),
             _ => 0.0,
         }
     }
@@ -279,6 +318,7 @@ impl Channel {
             ChannelKind::Tf(g) => g.poles(),
             ChannelKind::Ss { ss, .. } => ss.poles(),
             ChannelKind::Delayed { sys, .. } => {
+                let sys = &sys.sys;
                 if !delays_in_no_loop(sys) {
                     return Err(Error::Invalid {
                         what: "the open loop has delays inside loops of its own (det(I − P22 Δ) \

@@ -10,5 +10,6 @@ mod freq_data;
 mod freq_margins;
 mod freq_norms;
 mod freq_nyquist;
+mod freq_properties;
 mod freq_root_locus;
 mod freq_sensitivity;
