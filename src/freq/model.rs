@@ -40,7 +40,7 @@ impl FreqModel for TransferFunction {
 impl FreqModel for StateSpace {
     fn freq_model(&self) -> Result<Model> {
         let g = balanced(self)?;
-        let h = Hessenberg::of(&g);
+        let h = Box::new(Hessenberg::of(&g));
         Ok(Model {
             kind: Kind::Ss(g, h),
         })
@@ -120,7 +120,7 @@ pub struct Model {
 #[derive(Debug, Clone)]
 enum Kind {
     Tf(TransferFunction),
-    Ss(StateSpace, Hessenberg),
+    Ss(StateSpace, Box<Hessenberg>),
     Delayed(Box<Delayed>),
 }
 
@@ -201,7 +201,7 @@ impl Model {
             Kind::Ss(g, _) => {
                 let ss = g.select_outputs(&[output])?.select_inputs(&[input])?;
                 let tf = ss.transfer_function(0, 0)?;
-                let hess = Hessenberg::of(&ss);
+                let hess = Box::new(Hessenberg::of(&ss));
                 ChannelKind::Ss { ss, hess, tf }
             }
             Kind::Delayed(g) => {
@@ -249,7 +249,7 @@ enum ChannelKind {
     Tf(TransferFunction),
     Ss {
         ss: StateSpace,
-        hess: Hessenberg,
+        hess: Box<Hessenberg>,
         tf: TransferFunction,
     },
     Delayed {
