@@ -157,14 +157,10 @@ fn bode_phase_is_the_principal_argument_made_continuous() {
         let w = dynsys::freq::frequency_grid(&g).unwrap();
         let b = g.bode(&w).unwrap();
         let ch = b.channel(0, 0).unwrap();
-        for k in 0..w.len() {
+        for (k, wk) in w.iter().enumerate() {
             let turns =
                 (ch.phase_deg[k].to_radians() - ch.response[k].arg()) / std::f64::consts::TAU;
-            assert!(
-                (turns - turns.round()).abs() < 1e-9,
-                "case {case} w = {}",
-                w[k]
-            );
+            assert!((turns - turns.round()).abs() < 1e-9, "case {case} w = {wk}");
             if k > 0 {
                 // the automatic grid resolves the phase: no step of a half turn or more
                 assert!(
