@@ -15,6 +15,7 @@
 //! | transfer functions (4-209, 4-300, …) | [`tf`] |
 //! | state equations (4-208, 4-239) | [`ss`] |
 //! | damping, natural frequency, time constants (4-S-3, 4-S-4, 4-307) | [`analysis`] |
+//! | Bode and Nyquist data, gain/phase/delay margins, bandwidth, H∞ and H2 norms, sensitivity functions, root locus (the fin servo's K = 7.248, (4-S-4), (4-S-5)) | [`freq`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229) | [`sim`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error, exact delayed simulation (4-218 … 4-224) | [`delay`] |
@@ -68,7 +69,7 @@
 
 // in the order the files build on each other (no file imports one above it):
 // error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis <- sim
-//       <- linearize, delay, connect, sfg <- models, units
+//       <- linearize, delay, connect, sfg <- freq (needs DelayedSystem) <- models, units
 pub mod analysis;
 pub mod connect;
 mod conversions;

@@ -6,9 +6,9 @@ use crate::error::{Error, Result};
 
 /// The bandwidth: the first frequency where `|G(jω)|` falls below the DC gain by 3 dB
 /// (`|G(0)| · 10^{−3/20}`, python-control's and MATLAB's `bandwidth(sys)`); `∞` if it never
-/// does. Found by root finding from the scan and, for a rational model, from the roots of
-/// `|N(jω)|² − ℓ²|D(jω)|²` (see [`crossings`](super::crossings)), so a crossing between grid
-/// points is not missed.
+/// does. Found by root finding from a scan of the response and, for a rational model, from the
+/// real roots of `|N(jω)|² − ℓ²|D(jω)|²` (ℓ the level), each polished by Brent's method, so a
+/// crossing between grid points is not missed.
 ///
 /// ```
 /// use dynsys::prelude::*;

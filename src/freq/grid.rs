@@ -1,17 +1,5 @@
 //! Frequency grids: the checks every user-given grid passes, and the automatic grid that
-//! resolves every pole and zero.
-//!
-//! The automatic range is python-control's rule of thumb (`_default_frequency_range`): one
-//! decade beyond the smallest and the largest non-zero pole or zero magnitude, rounded to whole
-//! decades (`logspace(-1, 1)` without features). python-control then spaces 1 000 points evenly
-//! in log ω, which misses a lightly damped peak by tens of dB: at `ζ = 1e-4` the resonance is
-//! `2ζω_n` wide, a hundred times narrower than the grid's spacing. Here, on top of 100 points a
-//! decade, every pole or zero pair with `ζ < 0.3` gets 65 more points spaced `ζ/4` apart in
-//! `ln ω` across `ω_n e^{±8ζ}` (the phase of the pair then turns by at most 14° a step, its
-//! magnitude peak is sampled to 0.07 dB) plus the pair's own peak frequency `ω_n √(1 − 2ζ²)`;
-//! pairs on the imaginary axis get points at relative distances `1e-6 … 0.3` on both sides of
-//! `ω_n` (never `ω_n` itself, where the response is infinite). A delay `τ` adds the feature
-//! `1/τ`, where its phase lag reaches one radian.
+//! resolves every pole and zero ([`frequency_grid`]).
 
 use num_complex::Complex64;
 
@@ -24,7 +12,7 @@ use crate::error::{Error, Result};
 /// phase turns by at most 90° a decade (under 1° a step).
 const POINTS_PER_DECADE: f64 = 100.0;
 
-/// A pole or zero pair with damping `|ζ|` below 0.3 gets the refinement of the module docs: its
+/// A pole or zero pair with damping `|ζ|` below 0.3 gets the refinement of [`frequency_grid`]: its
 /// resonance (the band `ω_n e^{±2ζ}` where its phase turns) is narrower than 0.6 in `ln ω`,
 /// which 100 points a decade (0.023 apart) resolve for `ζ ≥ 0.3` only roughly.
 const LIGHT_DAMPING: f64 = 0.3;
@@ -70,7 +58,20 @@ pub(crate) fn check_grid(w: &[f64]) -> Result<()> {
 }
 
 /// The automatic frequency grid of a model (rad/s, increasing): python-control's range, denser,
-/// resolving every lightly damped pole and zero (see the [module docs](self)).
+/// resolving every lightly damped pole and zero.
+///
+///
+/// The automatic range is python-control's rule of thumb (`_default_frequency_range`): one
+/// decade beyond the smallest and the largest non-zero pole or zero magnitude, rounded to whole
+/// decades (`logspace(-1, 1)` without features). python-control then spaces 1 000 points evenly
+/// in log ω, which misses a lightly damped peak by tens of dB: at `ζ = 1e-4` the resonance is
+/// `2ζω_n` wide, a hundred times narrower than the grid's spacing. Here, on top of 100 points a
+/// decade, every pole or zero pair with `ζ < 0.3` gets 65 more points spaced `ζ/4` apart in
+/// `ln ω` across `ω_n e^{±8ζ}` (the phase of the pair then turns by at most 14° a step, its
+/// magnitude peak is sampled to 0.07 dB) plus the pair's own peak frequency `ω_n √(1 − 2ζ²)`;
+/// pairs on the imaginary axis get points at relative distances `1e-6 … 0.3` on both sides of
+/// `ω_n` (never `ω_n` itself, where the response is infinite). A delay `τ` adds the feature
+/// `1/τ`, where its phase lag reaches one radian.
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -125,7 +126,7 @@ fn delay_features(model: &Model) -> Vec<f64> {
     if t > 0.0 { vec![1.0 / t] } else { vec![] }
 }
 
-/// The grid of the [module docs](self) for poles and zeros `roots` and extra feature
+/// The grid of [`frequency_grid`] for poles and zeros `roots` and extra feature
 /// frequencies `extra` (rad/s).
 pub(crate) fn grid_from_features(roots: &[Complex64], extra: &[f64]) -> Vec<f64> {
     let mags: Vec<f64> = roots
@@ -156,7 +157,7 @@ pub(crate) fn grid_from_features(roots: &[Complex64], extra: &[f64]) -> Vec<f64>
     w
 }
 
-/// The refinement points of a lightly damped pole or zero `r` (see the [module docs](self));
+/// The refinement points of a lightly damped pole or zero `r` (see [`frequency_grid`]);
 /// none for a real root or a well-damped one, and one of each conjugate pair is enough.
 pub(crate) fn resonance_points(r: Complex64) -> Vec<f64> {
     let wn = r.norm();

@@ -1,25 +1,5 @@
-//! Peak gain (the L∞ norm) and the H∞ norm with the frequency of the peak.
-//!
-//! For a rational model the level-set method of Bruinsma and Steinbuch (*A fast algorithm to
-//! compute the H∞-norm of a transfer function matrix*, Systems & Control Letters 14, 1990): `γ`
-//! is a singular value of `G(jω)` exactly when `jω` is an eigenvalue of the Hamiltonian
-//!
-//! ```text
-//! H(γ) = [ A + B R⁻¹ Dᵀ C          B R⁻¹ Bᵀ          ]     R = γ² I − Dᵀ D
-//!        [ −Cᵀ (I + D R⁻¹ Dᵀ) C    −(A + B R⁻¹ Dᵀ C)ᵀ ]
-//! ```
-//!
-//! so from a lower bound `γ` (the largest `σ_max` at `ω = 0`, `∞` and the pole magnitudes) the
-//! imaginary eigenvalues of `H((1 + 2·10⁻¹²) γ)` cut the axis into intervals where `σ_max`
-//! exceeds the level; the largest `σ_max` at their midpoints is the next bound, quadratically
-//! convergent, until no imaginary eigenvalue is left. The peak is then polished as the root of
-//! `dσ_max/dω = Re(uᴴ dG/dω v)`, `dG/dω = −j C (jωI − A)⁻² B` (Brent's method), so the norm is
-//! `σ_max` at that frequency, to rounding, and the frequency to about `1e-12` relative.
-//!
-//! A model with delays has no such Hamiltonian: its peak is the largest `σ_max` on the
-//! automatic grid extended by a decade (two beyond the features and the delays' corner `1/T`),
-//! spaced so that no step lets a delay turn the phase by more than 22.5°, refined by Brent's
-//! search (frequency to `√ε`).
+//! Peak gain (the L∞ norm) and the H∞ norm with the frequency of the peak ([`peak_gain`],
+//! [`hinf_norm`]).
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -64,7 +44,28 @@ pub struct Peak {
 
 /// The peak gain `‖G‖∞ = max_ω σ_max(G(jω))` over `0 ≤ ω ≤ ∞` — the L∞ norm, finite for an
 /// unstable model without poles on the imaginary axis (MATLAB `getPeakGain`, python-control
-/// `linfnorm`); see the [module docs](self) for the method.
+/// `linfnorm`).
+///
+/// For a rational model the level-set method of Bruinsma and Steinbuch (*A fast algorithm to
+/// compute the H∞-norm of a transfer function matrix*, Systems & Control Letters 14, 1990): `γ`
+/// is a singular value of `G(jω)` exactly when `jω` is an eigenvalue of the Hamiltonian
+///
+/// ```text
+/// H(γ) = [ A + B R⁻¹ Dᵀ C          B R⁻¹ Bᵀ          ]     R = γ² I − Dᵀ D
+///        [ −Cᵀ (I + D R⁻¹ Dᵀ) C    −(A + B R⁻¹ Dᵀ C)ᵀ ]
+/// ```
+///
+/// so from a lower bound `γ` (the largest `σ_max` at `ω = 0`, `∞` and the pole magnitudes) the
+/// imaginary eigenvalues of `H((1 + 2·10⁻¹²) γ)` cut the axis into intervals where `σ_max`
+/// exceeds the level; the largest `σ_max` at their midpoints is the next bound, quadratically
+/// convergent, until no imaginary eigenvalue is left. The peak is then polished as the root of
+/// `dσ_max/dω = Re(uᴴ dG/dω v)`, `dG/dω = −j C (jωI − A)⁻² B` (Brent's method), so the norm is
+/// `σ_max` at that frequency, to rounding, and the frequency to about `1e-12` relative.
+///
+/// A model with delays has no such Hamiltonian: its peak is the largest `σ_max` on the
+/// automatic grid extended by a decade (two beyond the features and the delays' corner `1/T`),
+/// spaced so that no step lets a delay turn the phase by more than 22.5°, refined by Brent's
+/// search (frequency to `√ε`).
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -130,7 +131,7 @@ fn sigma_max(m: &DMatrix<Complex64>) -> f64 {
     m.clone().singular_values().max()
 }
 
-/// `σ_max(G(jω))` and `dσ_max/dω` of a realisation (see the [module docs](self)).
+/// `σ_max(G(jω))` and `dσ_max/dω` of a realisation (see [`peak_gain`]).
 fn sigma_and_slope(ss: &StateSpace, w: f64) -> (f64, f64) {
     let n = ss.n_states();
     let s = Complex64::new(0.0, w);
@@ -165,7 +166,7 @@ fn sigma_and_slope(ss: &StateSpace, w: f64) -> (f64, f64) {
     (svd.singular_values[k], slope)
 }
 
-/// The Hamiltonian `H(γ)` of the [module docs](self); `None` when `γ² I − DᵀD` is singular.
+/// The Hamiltonian `H(γ)` of [`peak_gain`]; `None` when `γ² I − DᵀD` is singular.
 fn hamiltonian(ss: &StateSpace, gamma: f64) -> Option<DMatrix<f64>> {
     let (a, b, c, d) = (ss.a(), ss.b(), ss.c(), ss.d());
     let n = a.nrows();
@@ -184,7 +185,7 @@ fn hamiltonian(ss: &StateSpace, gamma: f64) -> Option<DMatrix<f64>> {
     Some(h)
 }
 
-/// Bruinsma–Steinbuch on a realisation (see the [module docs](self)).
+/// Bruinsma–Steinbuch on a realisation (see [`peak_gain`]).
 fn level_set_peak(ss: &StateSpace) -> Result<Peak> {
     let n = ss.n_states();
     let sigma = |w: f64| sigma_max(&ss.eval(Complex64::new(0.0, w)));
@@ -265,7 +266,7 @@ fn level_set_peak(ss: &StateSpace) -> Result<Peak> {
     })
 }
 
-/// The peak of a delay model, sampled and refined (see the [module docs](self)).
+/// The peak of a delay model, sampled and refined (see [`peak_gain`]).
 fn sampled_peak(model: &Model) -> Result<Peak> {
     let mut roots = Vec::new();
     for o in 0..model.n_outputs() {

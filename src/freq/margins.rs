@@ -1,26 +1,4 @@
-//! Stability margins of a loop `L(s)` under negative unity feedback: gain, phase and delay
-//! margins at every crossover, the stability margin (distance to −1), and whether the closed
-//! loop is stable — for rational loops and loops with exact delays.
-//!
-//! Every crossover frequency is a root of the frequency response found by root finding (see
-//! [`crossings`](super::crossings)), never a grid point. The summary values follow
-//! python-control's `stability_margins` and MATLAB's `margin` / `allmargin`:
-//!
-//! * **gain margin** `1 / |L(jω)|` at each phase crossover (where `L(jω)` is real and ≤ 0,
-//!   `ω = 0` included when `L(0) ≤ 0`); the summary is the one closest to 0 dB (smallest
-//!   `|ln GM|`), as both do; `∞` (frequency NaN) without a phase crossover.
-//! * **phase margin** `arg L(jω) + 180°`, in `[−180°, 180°)`, at each gain crossover
-//!   (`|L(jω)| = 1`); the summary is the smallest in magnitude; `∞` (frequency NaN) without a
-//!   gain crossover.
-//! * **delay margin** at each gain crossover: the least added delay that puts −1 on the curve
-//!   there, `(PM mod 360°) / ω` in seconds — `PM / ω` of MATLAB's `allmargin` for a positive
-//!   phase margin (python-control has none). The summary is the smallest, 0 when the closed loop
-//!   is already unstable.
-//! * **stability margin** `min |1 + L(jω)|` over `0 ≤ ω ≤ ∞`, ends included (`1/‖S‖∞`).
-//!   python-control returns only stationary minima at `0 < ω < ∞` (and `∞` when there is none,
-//!   e.g. for `1/(s + 1)`, whose distance falls to 1 as `ω → ∞`); here the ends count.
-//! * **stable**: the closed loop's poles (rational loops: roots of `D + N`, eigenvalues of the
-//!   closed-loop realisation) or the Nyquist count (delays), as MATLAB's `Stable` field.
+//! Stability margins of a loop under negative unity feedback ([`stability_margins`]).
 
 use num_complex::Complex64;
 
@@ -54,7 +32,7 @@ pub struct GainCrossover {
     pub delay_margin: f64,
 }
 
-/// Stability margins of a loop (see the [module docs](self)).
+/// Stability margins of a loop (see [`stability_margins`] for their definitions).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Margins {
@@ -84,8 +62,30 @@ pub struct Margins {
     pub stable: Option<bool>,
 }
 
-/// Stability margins of the SISO loop `l` under negative unity feedback (see the
-/// [module docs](self)); python-control `stability_margins`, MATLAB `allmargin`.
+/// Stability margins of the SISO loop `l` under negative unity feedback, for rational loops and
+/// loops with exact delays; python-control `stability_margins`, MATLAB `allmargin`.
+///
+/// Every crossover frequency is a root of the frequency response found by root finding (a scan
+/// of the response bisected where it turns fast, and for rational loops the real roots of
+/// polynomials in ω, each polished by Brent's method on the response itself), never a grid
+/// point. The summary values follow python-control's `stability_margins` and MATLAB's
+/// `margin` / `allmargin`:
+///
+/// * **gain margin** `1 / |L(jω)|` at each phase crossover (where `L(jω)` is real and ≤ 0,
+///   `ω = 0` included when `L(0) ≤ 0`); the summary is the one closest to 0 dB (smallest
+///   `|ln GM|`), as both do; `∞` (frequency NaN) without a phase crossover.
+/// * **phase margin** `arg L(jω) + 180°`, in `[−180°, 180°)`, at each gain crossover
+///   (`|L(jω)| = 1`); the summary is the smallest in magnitude; `∞` (frequency NaN) without a
+///   gain crossover.
+/// * **delay margin** at each gain crossover: the least added delay that puts −1 on the curve
+///   there, `(PM mod 360°) / ω` in seconds — `PM / ω` of MATLAB's `allmargin` for a positive
+///   phase margin (python-control has none). The summary is the smallest, 0 when the closed loop
+///   is already unstable.
+/// * **stability margin** `min |1 + L(jω)|` over `0 ≤ ω ≤ ∞`, ends included (`1/‖S‖∞`).
+///   python-control returns only stationary minima at `0 < ω < ∞` (and `∞` when there is none,
+///   e.g. for `1/(s + 1)`, whose distance falls to 1 as `ω → ∞`); here the ends count.
+/// * **stable**: the closed loop's poles (rational loops: roots of `D + N`, eigenvalues of the
+///   closed-loop realisation) or the Nyquist count (delays), as MATLAB's `Stable` field.
 ///
 /// ```
 /// use dynsys::prelude::*;

@@ -1,20 +1,4 @@
-//! Nyquist data of a loop `L(s)`: the curve along the Nyquist contour, indented around poles on
-//! the imaginary axis, and the number of encirclements of −1 that the Nyquist criterion counts.
-//!
-//! The contour runs up the imaginary axis from `s = 0` to `j∞` and closes through the right
-//! half-plane; around a pole on the axis (the origin included) it takes a half circle (a quarter
-//! at the origin) of small radius to the right, so the pole counts as stable, as python-control
-//! indents by default (`indent_direction = 'right'`). The radius is `1e-4` of the pole's
-//! frequency (or of the smallest other feature for the origin), shrunk below half the distance
-//! to the nearest other root and closed-loop pole, so that no closed-loop pole is skipped.
-//!
-//! The count is the change of `arg(1 + L(s))` along the upper half of the contour, each step of
-//! the curve bisected until that argument turns by at most 22.5° (and a delay `τ` by at most as
-//! much, `Δω τ ≤ π/8`), beyond the last sample the small turn to `1 + L(j∞)`: by symmetry the
-//! whole contour turns twice as much. Both ends of the half are real, so the count is a whole
-//! number; a curve through −1 (a closed-loop pole on the axis) is an error, not a count.
-//! Clockwise encirclements `N`, open-loop poles in the right half-plane `P`, closed-loop poles
-//! there `Z = N + P`: python-control's `nyquist_response(...).count` is `N`.
+//! Nyquist data of a loop and its encirclement count ([`nyquist`]).
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -56,7 +40,7 @@ const WHOLE_COUNT: f64 = 0.05;
 /// Points of the base sampling of each indentation (before refinement).
 const ARC_POINTS: usize = 48;
 
-/// Nyquist data of a loop (see the [module docs](self)).
+/// Nyquist data of a loop (see [`nyquist`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Nyquist {
     /// Points `s` of the upper half of the contour, in order: from `s = 0` (or the origin's
@@ -91,8 +75,25 @@ impl Nyquist {
     }
 }
 
-/// Nyquist data of the SISO loop `l` with negative unity feedback (see the
-/// [module docs](self)); MATLAB `nyquist`, python-control `nyquist_response`.
+/// Nyquist data of the SISO loop `l` with negative unity feedback: the curve along the
+/// Nyquist contour, indented around poles on the imaginary axis, and the number of
+/// encirclements of −1 the Nyquist criterion counts; MATLAB `nyquist`, python-control
+/// `nyquist_response`.
+///
+/// The contour runs up the imaginary axis from `s = 0` to `j∞` and closes through the right
+/// half-plane; around a pole on the axis (the origin included) it takes a half circle (a quarter
+/// at the origin) of small radius to the right, so the pole counts as stable, as python-control
+/// indents by default (`indent_direction = 'right'`). The radius is `1e-4` of the pole's
+/// frequency (or of the smallest other feature for the origin), shrunk below half the distance
+/// to the nearest other root and closed-loop pole, so that no closed-loop pole is skipped.
+///
+/// The count is the change of `arg(1 + L(s))` along the upper half of the contour, each step of
+/// the curve bisected until that argument turns by at most 22.5° (and a delay `τ` by at most as
+/// much, `Δω τ ≤ π/8`), beyond the last sample the small turn to `1 + L(j∞)`: by symmetry the
+/// whole contour turns twice as much. Both ends of the half are real, so the count is a whole
+/// number; a curve through −1 (a closed-loop pole on the axis) is an error, not a count.
+/// Clockwise encirclements `N`, open-loop poles in the right half-plane `P`, closed-loop poles
+/// there `Z = N + P`: python-control's `nyquist_response(...).count` is `N`.
 ///
 /// ```
 /// use dynsys::prelude::*;

@@ -1,20 +1,5 @@
-//! Root locus of a SISO loop `K L(s)`, `L = N/D`, under negative feedback: the closed-loop
-//! poles, roots of `D(s) + K N(s)`, as `K` runs from 0 to ∞, with the points and gains that
-//! describe it (Evans' rules):
-//!
-//! * **branches** on an adaptive gain grid: between two gains the roots are matched to the
-//!   nearest (so each branch is one continuous curve) and the step is halved until no root moves
-//!   by more than 5 % of its distance scale; the breakaway and crossing gains are on the grid, so
-//!   branches meet where they meet;
-//! * **asymptotes** of the `n − m` branches that go to infinity: centroid
-//!   `σ = (Σ p − Σ z)/(n − m)`, angles `(2k + 1) 180°/(n − m)`;
-//! * **breakaway / break-in points**: the roots `s` of `N D' − N' D = 0` (where `dK/ds = 0`) at
-//!   which `K = −D(s)/N(s)` is real and not negative — real or complex;
-//! * **imaginary-axis crossings**: the gains `K = 1/|L(jω)|` at the phase crossovers of `L`
-//!   (`L(jω)` real and negative, `ω = 0` included): the critical gains, and the ranges of `K`
-//!   between them where the closed loop is stable;
-//! * the gain that places a pole at a chosen point (`K = −D(s)/N(s)`, the magnitude condition)
-//!   and how far the point is from the locus (the angle condition).
+//! Root loci of SISO loops: branches, asymptotes, breakaway points, critical gains
+//! ([`root_locus`], [`gain_for_pole`], [`closed_loop_poles`]).
 
 use num_complex::Complex64;
 
@@ -76,7 +61,7 @@ pub struct AxisCrossing {
     pub w: f64,
 }
 
-/// A root locus (see the [module docs](self)).
+/// A root locus (see [`root_locus`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RootLocus {
     /// Gains, increasing from 0.
@@ -179,8 +164,25 @@ fn char_roots(g: &TransferFunction, k: f64) -> Result<Vec<Complex64>> {
     Ok(r)
 }
 
-/// The root locus of the SISO loop `l` for `K` from 0 to ∞ (see the [module docs](self));
-/// MATLAB `rlocus`, python-control `root_locus_map` / `root_locus_plot`.
+/// The root locus of the SISO loop `K l(s)`, `l = N/D`, under negative feedback for `K` from 0
+/// to ∞: the closed-loop poles, roots of `D(s) + K N(s)`, with the points and gains that
+/// describe it (Evans' rules); MATLAB `rlocus`, python-control `root_locus_map` /
+/// `root_locus_plot`.
+///
+///
+/// * **branches** on an adaptive gain grid: between two gains the roots are matched to the
+///   nearest (so each branch is one continuous curve) and the step is halved until no root moves
+///   by more than 5 % of its distance scale; the breakaway and crossing gains are on the grid, so
+///   branches meet where they meet;
+/// * **asymptotes** of the `n − m` branches that go to infinity: centroid
+///   `σ = (Σ p − Σ z)/(n − m)`, angles `(2k + 1) 180°/(n − m)`;
+/// * **breakaway / break-in points**: the roots `s` of `N D' − N' D = 0` (where `dK/ds = 0`) at
+///   which `K = −D(s)/N(s)` is real and not negative — real or complex;
+/// * **imaginary-axis crossings**: the gains `K = 1/|L(jω)|` at the phase crossovers of `L`
+///   (`L(jω)` real and negative, `ω = 0` included): the critical gains, and the ranges of `K`
+///   between them where the closed loop is stable;
+/// * the gain that places a pole at a chosen point (`K = −D(s)/N(s)`, the magnitude condition)
+///   and how far the point is from the locus (the angle condition).
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -336,7 +338,7 @@ fn matched(prev: &[Complex64], next: Vec<Complex64>) -> Vec<Complex64> {
     out
 }
 
-/// The asymptotes of `n − m` branches (see the [module docs](self)).
+/// The asymptotes of `n − m` branches (see [`root_locus`]).
 fn asymptotes(poles: &[Complex64], zeros: &[Complex64]) -> Asymptotes {
     let q = poles.len().saturating_sub(zeros.len());
     if q == 0 {
@@ -354,7 +356,7 @@ fn asymptotes(poles: &[Complex64], zeros: &[Complex64]) -> Asymptotes {
     }
 }
 
-/// Breakaway and break-in points (see the [module docs](self)), by gain.
+/// Breakaway and break-in points (see [`root_locus`]), by gain.
 fn breakaway_points(g: &TransferFunction) -> Result<Vec<BreakPoint>> {
     let (n, d) = (g.num(), g.den());
     let p: Poly = &(n * &d.derivative()) - &(&n.derivative() * d);

@@ -1,18 +1,4 @@
-//! Sensitivity functions of a feedback loop: plant `P` and controller `C` in the loop
-//! `u = C (r − y)`, `y = P u`, and the four transfer functions that say how it responds to
-//! every outside signal (Åström & Murray, *Feedback Systems*, §12.1, "the gang of four"):
-//!
-//! ```text
-//! S  = (I + P C)⁻¹        output disturbance → output (sensitivity)
-//! T  = P C (I + P C)⁻¹    reference → output, noise → output (complementary sensitivity)
-//! PS = P (I + C P)⁻¹      load disturbance → output
-//! CS = C (I + P C)⁻¹      noise → control signal
-//! ```
-//!
-//! Each is built with the interconnection of its type (`feedback`: S is the feedback of the
-//! identity through `P C`, T of `P C` through the identity, PS of P through C, CS of C through
-//! P), for transfer functions, state-space models (MIMO: P p×m, C m×p) and delay models (a
-//! plant's delay stays exact). Nothing cancels: S and T keep the common factors of `P C`.
+//! Sensitivity functions of a feedback loop and the gang of four ([`gang_of_four`]).
 
 use crate::delay::DelayedSystem;
 use crate::error::{Error, Result};
@@ -88,7 +74,7 @@ impl sealed::LoopOps for DelayedSystem {
     }
 }
 
-/// The four closed-loop transfer functions of a loop (see the [module docs](self)).
+/// The four closed-loop transfer functions of a loop (see [`gang_of_four`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GangOfFour<G> {
     /// `S = (I + P C)⁻¹`: output disturbance → output.
@@ -150,8 +136,24 @@ pub fn complementary_sensitivity<G: LoopModel>(plant: &G, controller: &G) -> Res
     pc.closed(&G::identity(p)?)
 }
 
-/// The gang of four `S`, `P S`, `C S`, `T` (see the [module docs](self)); python-control
-/// `gangof4_response` gives their frequency responses, ControlSystems.jl `gangoffour` the four.
+/// The gang of four `S`, `P S`, `C S`, `T`; python-control `gangof4_response` gives their
+/// frequency responses, ControlSystems.jl `gangoffour` the four.
+///
+/// Sensitivity functions of a feedback loop: plant `P` and controller `C` in the loop
+/// `u = C (r − y)`, `y = P u`, and the four transfer functions that say how it responds to
+/// every outside signal (Åström & Murray, *Feedback Systems*, §12.1, "the gang of four"):
+///
+/// ```text
+/// S  = (I + P C)⁻¹        output disturbance → output (sensitivity)
+/// T  = P C (I + P C)⁻¹    reference → output, noise → output (complementary sensitivity)
+/// PS = P (I + C P)⁻¹      load disturbance → output
+/// CS = C (I + P C)⁻¹      noise → control signal
+/// ```
+///
+/// Each is built with the interconnection of its type (`feedback`: S is the feedback of the
+/// identity through `P C`, T of `P C` through the identity, PS of P through C, CS of C through
+/// P), for transfer functions, state-space models (MIMO: P p×m, C m×p) and delay models (a
+/// plant's delay stays exact). Nothing cancels: S and T keep the common factors of `P C`.
 ///
 /// # Errors
 /// As [`sensitivity`].
