@@ -1,7 +1,20 @@
-//! Control analysis and design: frequency-domain analysis (`dynsys::freq`, files `freq_*`:
-//! Bode and Nyquist data, margins, norms, sensitivity functions, root loci) against
-//! python-control 0.10.2 and exact references (tests/data/freq_reference.json, made by
-//! tests/data/gen_freq.py), closed forms and the chapter's fin servo.
+//! Control design and analysis: structure (Lyapunov and Riccati equations, Gramians, minimal
+//! realisations, zeros, balanced truncation) and state feedback (pole placement, LQR, Kalman
+//! gains, closed loops), against reference data from python-control + slycot, closed forms
+//! and independent algorithms; frequency-domain analysis (`dynsys::freq`: Bode and Nyquist
+//! data, margins, norms, sensitivity functions, root loci) against python-control 0.10.2 and
+//! exact references (tests/data/freq_reference.json, made by tests/data/gen_freq.py), closed
+//! forms and the chapter's fin servo. Files are prefixed by topic (`structure_`, `design_`,
+//! `freq_`).
+
+/// The files of `tests/common/` this suite uses (each suite lists its own, so no helper is
+/// dead code in it).
+#[path = "../common"]
+mod common {
+    pub mod json;
+}
+
+mod structure_lyapunov;
 
 // issue 13: frequency-domain analysis
 mod freq_bad_input;
