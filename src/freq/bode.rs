@@ -72,6 +72,7 @@ impl Bode {
 /// Bode data of every channel of a model, `(output, input)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodeMatrix {
+    w: Vec<f64>,
     n_outputs: usize,
     n_inputs: usize,
     channels: Vec<Bode>,
@@ -90,7 +91,7 @@ impl BodeMatrix {
 
     /// The frequencies (rad/s).
     pub fn w(&self) -> &[f64] {
-        &self.channels[0].w
+        &self.w
     }
 
     /// The Bode data from input `input` to output `output`.
@@ -155,6 +156,7 @@ pub fn bode<M: FrequencyDomain + ?Sized>(sys: &M, w: &[f64]) -> Result<BodeMatri
         }
     }
     Ok(BodeMatrix {
+        w: w.to_vec(),
         n_outputs: p,
         n_inputs: m,
         channels,

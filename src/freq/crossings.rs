@@ -19,6 +19,7 @@ use num_complex::Complex64;
 
 use super::grid::{channel_roots, grid_from_features};
 use super::model::Channel;
+use super::phase::turn;
 use super::solve::{bracket_around, brent_max, brent_root};
 use crate::error::Result;
 use crate::linalg::balance::power_of_two_below;
@@ -79,7 +80,11 @@ impl Scan {
     /// The scan of `ch` (see the [module docs](self)).
     ///
     /// # Errors
-    /// As the poles and zeros of the channel's delay-free part.
+    /// As the poles and zeros of the channel's delay-free part; [`Error::TooComplex`] when the
+    /// scan would need more than 400 000 samples (a long delay scanned far up).
+    ///
+    /// [`Error::TooComplex`]: crate::error::Error::TooComplex
+    ///
     /// `level` is the smallest magnitude of interest (1 for margins, the −3 dB level for the
     /// bandwidth): the top of the scan is settled below `1e-3` of it.
     pub(crate) fn of(ch: &Channel, level: f64) -> Result<Scan> {
@@ -131,6 +136,15 @@ impl Scan {
             }
         }
         let rate = ch.total_delay();
+        let too_many = || crate::error::Error::TooComplex {
+            what: format!(
+                "samples scanning a response up to ω = {top} rad/s (with delays Στ = {rate} s)"
+            ),
+            limit: SCAN_MAX_SAMPLES,
+        };
+        if top * rate / SCAN_PHASE_STEP > SCAN_MAX_SAMPLES as f64 {
+            return Err(too_many());
+        }
         let f = |w: f64| ch.at(w);
         let mut w = vec![0.0];
         let mut v = vec![f(0.0)];
@@ -138,6 +152,9 @@ impl Scan {
             let (a, va) = (*w.last().unwrap_or(&0.0), *v.last().unwrap_or(&f(0.0)));
             let vb = f(b);
             refine(&f, (a, va), (b, vb), rate, 0, &mut w, &mut v);
+        }
+        if w.len() >= SCAN_MAX_SAMPLES {
+            return Err(too_many());
         }
         Ok(Scan { w, v })
     }
@@ -156,7 +173,7 @@ fn refine(
 ) {
     let ok = |z: Complex64| z.re.is_finite() && z.im.is_finite() && z.norm() > 0.0;
     let smooth = ok(va) && ok(vb) && {
-        let dphase = (vb / va).arg().abs();
+        let dphase = turn(va, vb).abs();
         let dgain = (vb.norm() / va.norm()).ln().abs();
         dphase <= SCAN_PHASE_STEP && dgain <= SCAN_LOG_GAIN_STEP
     };

@@ -82,7 +82,7 @@ impl Hessenberg {
             if piv.norm() == 0.0 {
                 return infinite(p, m);
             }
-            let l = a[(k + 1) * n + k] / piv;
+            let l = cdiv(a[(k + 1) * n + k], piv);
             if l.norm() != 0.0 {
                 for j in k..n {
                     let v = a[k * n + j];
@@ -104,7 +104,7 @@ impl Hessenberg {
                 for i in k + 1..n {
                     v -= a[k * n + i] * x[i * m + j];
                 }
-                x[k * m + j] = v / piv;
+                x[k * m + j] = cdiv(v, piv);
             }
         }
         for o in 0..p {
@@ -117,6 +117,24 @@ impl Hessenberg {
             }
         }
         g
+    }
+}
+
+/// `a / b` by Smith's algorithm (Comm. ACM 5(8), 1962): scaled by the larger part of `b`, so
+/// it neither overflows nor underflows where the quotient is representable (the textbook
+/// formula divides by `|b|²`, infinite for `|b| > 1e154`).
+pub(crate) fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
+    if b.re.abs() >= b.im.abs() {
+        if b.re == 0.0 {
+            return a / b;
+        }
+        let r = b.im / b.re;
+        let den = b.re + b.im * r;
+        Complex64::new((a.re + a.im * r) / den, (a.im - a.re * r) / den)
+    } else {
+        let r = b.re / b.im;
+        let den = b.im + b.re * r;
+        Complex64::new((a.re * r + a.im) / den, (a.im * r - a.re) / den)
     }
 }
 

@@ -31,6 +31,10 @@ const LEVEL_ITERATIONS: usize = 60;
 /// its magnitude (as [`nyquist`](super::nyquist())).
 const ON_AXIS: f64 = 1e-12;
 
+/// Samples at most of a delay model's peak search (a delay `τ` sampled up to `ω` needs
+/// `8 ω τ / π`).
+const SAMPLED_MAX_POINTS: usize = 400_000;
+
 /// The largest gain of a model over frequency and where it is reached.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -293,10 +297,17 @@ fn sampled_peak(model: &Model) -> Result<Peak> {
     } else {
         f64::INFINITY
     };
+    let needed: f64 = (top / max_step).ceil() + base.len() as f64;
+    if needed > SAMPLED_MAX_POINTS as f64 {
+        return Err(Error::TooComplex {
+            what: format!("samples of a delay model's gain up to ω = {top} rad/s (Στ = {t} s)"),
+            limit: SAMPLED_MAX_POINTS,
+        });
+    }
     for &b in &base {
         let a = *w.last().unwrap_or(&0.0);
         let k = ((b - a) / max_step).ceil().max(1.0) as usize;
-        for j in 1..=k.min(200_000) {
+        for j in 1..=k {
             w.push(a + (b - a) * j as f64 / k as f64);
         }
     }

@@ -12,7 +12,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use super::hessenberg::Hessenberg;
+use super::hessenberg::{Hessenberg, cdiv};
 use crate::delay::DelayedSystem;
 use crate::error::{Error, Result};
 use crate::linalg::balance::balanced_similarity;
@@ -108,7 +108,7 @@ fn tf_eval(g: &TransferFunction, s: Complex64) -> Complex64 {
     if d.norm() == 0.0 {
         return Complex64::new(f64::INFINITY, 0.0);
     }
-    g.num().eval_complex(s) / d
+    cdiv(g.num().eval_complex(s), d)
 }
 
 /// A model as the frequency-domain functions see it.

@@ -8,6 +8,7 @@ use super::FrequencyDomain;
 use super::crossings::limit_at_infinity;
 use super::grid::{channel_roots, grid_from_features};
 use super::model::Channel;
+use super::phase::turn;
 use crate::error::{Error, Result};
 
 /// A pole is on the imaginary axis when its real part is below `1e-12` of its magnitude:
@@ -28,6 +29,10 @@ const CURVE_LOG_STEP: f64 = 0.5;
 
 /// Bisections of one step at most.
 const CURVE_BISECTIONS: usize = 40;
+
+/// Points of a curve at most (beyond, the count is an error, not a guess): a loop's curve
+/// needs a few thousand; a delay of `τ` up to `ω` about `8 ω τ / π` more.
+const CURVE_MAX_POINTS: usize = 200_000;
 
 /// The curve passes through −1 when `|1 + L| ≤ 1e-10 (1 + |L|)`: a closed-loop pole on the
 /// axis (within rounding of the evaluation, `1e-15`, with margin) — no count exists.
@@ -111,7 +116,8 @@ impl Nyquist {
 /// improper loop or a delayed one whose response does not settle as `ω → ∞` (the contour does
 /// not close), for a curve through −1 (a closed-loop pole on the imaginary axis), and for a
 /// loop with delays inside loops of its own (see the open-loop poles); [`Error::NotConverged`]
-/// if the turns do not add up to whole encirclements; as the poles of the loop.
+/// if the turns do not add up to whole encirclements; [`Error::TooComplex`] when the curve
+/// needs more than 200 000 points (a long delay); as the poles of the loop.
 pub fn nyquist<M: FrequencyDomain + ?Sized>(l: &M) -> Result<Nyquist> {
     let ch = l.freq_model()?.siso("nyquist")?;
     nyquist_of(&ch)
@@ -162,6 +168,16 @@ pub(crate) fn nyquist_of(ch: &Channel) -> Result<Nyquist> {
         top *= 10.0;
     }
 
+    let too_many = || Error::TooComplex {
+        what: format!(
+            "points of a Nyquist curve up to ω = {top} rad/s (with delays Στ = {} s)",
+            ch.total_delay()
+        ),
+        limit: CURVE_MAX_POINTS,
+    };
+    if top * ch.total_delay() / CURVE_STEP > CURVE_MAX_POINTS as f64 {
+        return Err(too_many());
+    }
     let mut curve = Curve::new(ch);
     let mut w_from = 0.0;
     for (k, p) in indented.iter().enumerate() {
@@ -180,8 +196,11 @@ pub(crate) fn nyquist_of(ch: &Channel) -> Result<Nyquist> {
     curve.axis(w_from, top, &grid)?;
     // the tail: from L(j top) to L(j∞), a small turn
     let last = *curve.response.last().unwrap_or(&l_inf);
-    curve.turn += ((l_inf + 1.0) / (last + 1.0)).arg();
+    curve.turn += turn(last + 1.0, l_inf + 1.0);
 
+    if curve.contour.len() >= CURVE_MAX_POINTS {
+        return Err(too_many());
+    }
     let half_turns = -curve.turn / PI;
     let n = half_turns.round();
     if (half_turns - n).abs() > WHOLE_COUNT {
@@ -299,13 +318,14 @@ impl<'a> Curve<'a> {
         if (v1 + 1.0).norm() <= THROUGH_MINUS_ONE * (1.0 + v1.norm()) {
             return Err(through_minus_one(path(t1).im));
         }
-        let step = ((v1 + 1.0) / (v0 + 1.0)).arg();
+        let step = turn(v0 + 1.0, v1 + 1.0);
         let dlog = (v1.norm() / v0.norm()).ln().abs();
         let smooth = step.abs() <= CURVE_STEP
             && (dlog.is_nan() || dlog <= CURVE_LOG_STEP)
             && (t1 - t0).abs() * rate <= CURVE_STEP;
         let tm = 0.5 * (t0 + t1);
-        if smooth || depth >= CURVE_BISECTIONS || tm == t0 || tm == t1 {
+        let full = self.contour.len() >= CURVE_MAX_POINTS;
+        if smooth || full || depth >= CURVE_BISECTIONS || tm == t0 || tm == t1 {
             self.turn += step;
             self.contour.push(path(t1));
             self.response.push(v1);
@@ -336,7 +356,7 @@ impl<'a> Curve<'a> {
         } else {
             // continue from the last point (the pieces meet where the last one ended)
             let last = *self.response.last().unwrap_or(&prev.1);
-            self.turn += ((prev.1 + 1.0) / (last + 1.0)).arg();
+            self.turn += turn(last + 1.0, prev.1 + 1.0);
         }
         for &t in &ts[1..] {
             let next = (t, self.ch.eval(path(t)));

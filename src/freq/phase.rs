@@ -17,7 +17,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use num_complex::Complex64;
 
 use super::model::Channel;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::poly::Poly;
 use crate::tf::TransferFunction;
 
@@ -30,6 +30,11 @@ pub(crate) const MAX_PHASE_STEP: f64 = PI / 4.0;
 /// rounding of ω; a step still turning by more than 45° there straddles a pole or zero on the
 /// axis, whose half turn is then taken as it comes.
 const MAX_BISECTIONS: usize = 60;
+
+/// Evaluations at most when following the phase along one grid: a delay of `τ` up to `ω` needs
+/// about `4 ω τ / π` (200 000 cover `ω τ ≈ 1.5e5` rad); beyond, the phase is an error rather
+/// than a guess (a response not finite over a stretch would otherwise be bisected without end).
+const MAX_FOLLOW_EVALUATIONS: usize = 200_000;
 
 /// The delays have turned the phase by at most `1e-3` rad at the frequency where continuation
 /// starts (`ω = 1e-3 / Σ τ`): the delayed and the delay-free responses differ there by far less
@@ -115,6 +120,19 @@ fn term(r: Complex64, w: f64) -> f64 {
     (1.0 - Complex64::new(0.0, w) / r).arg()
 }
 
+/// The turn `arg b − arg a` in `(−π, π]`: the angle `arg(b / a)` without forming the quotient,
+/// whose naive complex division overflows for `|a| > 1e154`.
+pub(crate) fn turn(a: Complex64, b: Complex64) -> f64 {
+    let d = b.arg() - a.arg();
+    if d > PI {
+        d - TAU
+    } else if d <= -PI {
+        d + TAU
+    } else {
+        d
+    }
+}
+
 /// `x` moved by whole turns to within half a turn of `near`.
 pub(crate) fn nearest_branch(x: f64, near: f64) -> f64 {
     x + TAU * ((near - x) / TAU).round()
@@ -134,7 +152,8 @@ fn branch_of(v: Complex64, near: f64) -> f64 {
 /// negative), `values[k] = G(j w[k])` (see the [module docs](self)).
 ///
 /// # Errors
-/// As the channel's poles and zeros.
+/// As the channel's poles and zeros; [`Error::TooComplex`] when a delay turns the phase so
+/// often over the grid that following it needs more than 200 000 evaluations.
 pub(crate) fn continuous_phase(ch: &Channel, w: &[f64], values: &[Complex64]) -> Result<Vec<f64>> {
     let factors = FactorPhase::of(ch.delay_free())?;
     if ch.rational().is_some() {
@@ -145,12 +164,35 @@ pub(crate) fn continuous_phase(ch: &Channel, w: &[f64], values: &[Complex64]) ->
             .collect());
     }
     let f = |x: f64| ch.at(x);
+    let top = w[w.len() - 1];
+    let too_many = || Error::TooComplex {
+        what: format!(
+            "evaluations following the phase of a delay model up to ω = {top} rad/s \
+             (ω Στ = {:.3e} rad)",
+            top * ch.total_delay()
+        ),
+        limit: MAX_FOLLOW_EVALUATIONS,
+    };
+    if top * ch.total_delay() / MAX_PHASE_STEP > MAX_FOLLOW_EVALUATIONS as f64 {
+        return Err(too_many());
+    }
     let mut out = Vec::with_capacity(w.len());
     let start = (DELAY_START_PHASE / ch.total_delay()).min(w[0]);
     let mut prev = (start, f(start));
+    let mut budget = MAX_FOLLOW_EVALUATIONS;
     let mut phase = branch_of(prev.1, factors.at(start));
     for (&wk, &v) in w.iter().zip(values) {
-        phase = follow(&f, prev, phase, (wk, v), ch.total_delay(), 0);
+        phase = follow(&f, prev, phase, (wk, v), ch.total_delay(), (0, &mut budget));
+        if budget == 0 {
+            return Err(Error::TooComplex {
+                what: format!(
+                    "evaluations following the phase of a delay model up to ω = {} rad/s                      (ω Στ = {:.3e} rad)",
+                    w[w.len() - 1],
+                    w[w.len() - 1] * ch.total_delay()
+                ),
+                limit: MAX_FOLLOW_EVALUATIONS,
+            });
+        }
         out.push(phase);
         prev = (wk, v);
     }
@@ -167,7 +209,7 @@ pub(crate) fn follow(
     phase_a: f64,
     b: (f64, Complex64),
     rate: f64,
-    depth: usize,
+    (depth, budget): (usize, &mut usize),
 ) -> f64 {
     let (wa, va) = a;
     let (wb, vb) = b;
@@ -177,9 +219,10 @@ pub(crate) fn follow(
     let step = branch_of(vb, phase_a) - phase_a;
     let finite = |v: Complex64| v.re.is_finite() && v.im.is_finite() && v.norm() > 0.0;
     let small = step.abs() <= MAX_PHASE_STEP && (wb - wa) * rate <= MAX_PHASE_STEP;
-    if (small && finite(va) && finite(vb)) || depth >= MAX_BISECTIONS {
+    if (small && finite(va) && finite(vb)) || depth >= MAX_BISECTIONS || *budget == 0 {
         return phase_a + step;
     }
+    *budget -= 1;
     let wm = if wa > 0.0 && (wb - wa) * rate <= MAX_PHASE_STEP {
         (wa * wb).sqrt()
     } else {
@@ -189,8 +232,8 @@ pub(crate) fn follow(
         return phase_a + step;
     }
     let m = (wm, f(wm));
-    let phase_m = follow(f, a, phase_a, m, rate, depth + 1);
-    follow(f, m, phase_m, b, rate, depth + 1)
+    let phase_m = follow(f, a, phase_a, m, rate, (depth + 1, budget));
+    follow(f, m, phase_m, b, rate, (depth + 1, budget))
 }
 
 #[cfg(test)]

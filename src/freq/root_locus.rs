@@ -5,6 +5,7 @@ use num_complex::Complex64;
 
 use super::FrequencyDomain;
 use super::margins::margins_of;
+use super::phase::turn;
 use crate::error::{Error, Result};
 use crate::poly::Poly;
 use crate::tf::TransferFunction;
@@ -454,16 +455,9 @@ pub fn gain_for_pole<M: FrequencyDomain + ?Sized>(l: &M, s: Complex64) -> Result
             what: format!("gain_for_pole: s = {s} is a zero of the loop (no finite gain)"),
         });
     }
-    let k = -dv / nv;
-    let gain = k.norm();
-    let angle = (nv / dv).arg() - std::f64::consts::PI;
-    let angle =
-        (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    let angle = if angle == -std::f64::consts::PI {
-        std::f64::consts::PI
-    } else {
-        angle
-    };
+    let gain = dv.norm() / nv.norm();
+    // arg L(s) − 180° = arg(−N/D), in (−180°, 180°]
+    let angle = turn(dv, -nv);
     Ok(LocusGain {
         gain,
         on_locus: angle.abs() <= ON_LOCUS,

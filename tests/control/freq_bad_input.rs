@@ -117,3 +117,41 @@ fn non_finite_pole_locations_and_zeros_of_the_loop() {
         Err(Error::InvalidParameter { .. })
     ));
 }
+
+#[test]
+fn hostile_models_give_errors_or_values_never_panics() {
+    // a transfer function divided by zero has non-finite coefficients
+    let nan = &lag() / &TransferFunction::gain(0.0);
+    assert!(bode(&nan, &[1.0]).is_err() && stability_margins(&nan).is_err());
+    assert!(nyquist(&nan).is_err() && peak_gain(&nan).is_err() && frequency_grid(&nan).is_err());
+    // models without inputs or outputs: empty channels, zero gain
+    let no_inputs = StateSpace::new(
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::zeros(1, 0),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::zeros(1, 0),
+    )
+    .unwrap();
+    let b = bode(&no_inputs, &[0.5, 1.0]).unwrap();
+    assert_eq!((b.n_outputs(), b.n_inputs(), b.w().len()), (1, 0, 2));
+    assert!(b.responses().iter().all(|m| m.is_empty()));
+    assert_eq!(peak_gain(&no_inputs).unwrap().value, 0.0);
+    assert!(stability_margins(&no_inputs).is_err());
+    // extreme but finite coefficients
+    let wide = TransferFunction::new(&[1e150], &[1.0, 1e-150]).unwrap();
+    let _ = stability_margins(&wide);
+    let _ = nyquist(&wide);
+    let _ = bode(&wide, &[1e-300, 1e300]);
+    let _ = peak_gain(&wide);
+    // a delay so long that following its phase, scanning or tracing it would take millions of
+    // evaluations: a clear error, at once
+    let long = DelayedSystem::from_transfer_function(&lag(), 1e6, 0.0).unwrap();
+    for e in [
+        bode(&long, &[1.0, 10.0]).unwrap_err(),
+        stability_margins(&long).unwrap_err(),
+        nyquist(&long).unwrap_err(),
+        peak_gain(&long).unwrap_err(),
+    ] {
+        assert!(matches!(e, Error::TooComplex { .. }), "{e:?}");
+    }
+}
