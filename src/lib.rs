@@ -19,6 +19,7 @@
 //! | pole placement, LQR, Kalman gains, state-feedback loops around linear and nonlinear models | [`design`] |
 //! | RK4 simulation of LTI and nonlinear models `dx/dt = f(t, x, u)` (4-229); the exact zero- and first-order-hold steppers [`Zoh`](sim::Zoh), [`Foh`](sim::Foh) | [`sim`] |
 //! | sampled time: discrete models (a [`TimeDomain`] on every model), `c2d` / `d2c` (zoh, foh, Tustin, prewarping, matched, impulse invariance), discrete delays `z^{-k}` | [`discrete`] |
+//! | Bode and Nyquist data, gain/phase/delay margins, bandwidth, H∞ and H2 norms, sensitivity functions, root locus (the fin servo's K = 7.248, (4-S-4), (4-S-5)) | [`freq`] |
 //! | linearisation: Taylor (4-225 … 4-228), exact Jacobians `A*`, `B*` (4-239, 4-240), equilibria, trajectories (4-275) | [`linearize`] |
 //! | transport delay: `Td = d / v`, Maclaurin and Padé approximations, phase error; the delay model [`DelayedSystem`](delay::DelayedSystem) with delays anywhere, simulated exactly (4-218 … 4-224) | [`delay`] |
 //! | block diagrams, named-signal interconnection, delayed blocks (Fig. 4-72, 4-79, 4-83, 4-86) | [`connect`] |
@@ -84,7 +85,7 @@
 // in the order the files build on each other (no file imports one above it):
 // error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis, discrete
 //       <- structure <- sim
-//       <- design, linearize, delay, connect, sfg <- models, units
+//       <- design, linearize, delay, connect, sfg <- freq (needs DelayedSystem) <- models, units
 pub mod analysis;
 pub mod connect;
 mod conversions;
@@ -92,6 +93,7 @@ pub mod delay;
 pub mod design;
 pub mod discrete;
 pub mod error;
+pub mod freq;
 mod interconnect;
 mod linalg;
 pub mod linearize;

@@ -1,7 +1,11 @@
 //! Control design and analysis: structure (Lyapunov and Riccati equations, Gramians, minimal
 //! realisations, zeros, balanced truncation) and state feedback (pole placement, LQR, Kalman
 //! gains, closed loops), against reference data from python-control + slycot, closed forms
-//! and independent algorithms. Files are prefixed by topic (`structure_`, `design_`).
+//! and independent algorithms; frequency-domain analysis (`dynsys::freq`: Bode and Nyquist
+//! data, margins, norms, sensitivity functions, root loci) against python-control 0.10.2 and
+//! exact references (tests/data/freq_reference.json, made by tests/data/gen_freq.py), closed
+//! forms and the chapter's fin servo. Files are prefixed by topic (`structure_`, `design_`,
+//! `freq_`).
 //!
 //! `design_feedback.rs` installs this binary's one `#[global_allocator]` (a per-thread
 //! counting wrapper of the system allocator) for its allocation test.
@@ -23,3 +27,14 @@ mod structure_lyapunov;
 mod structure_minreal;
 mod structure_properties;
 mod structure_riccati;
+
+// issue 13: frequency-domain analysis
+mod freq_bad_input;
+mod freq_bode;
+mod freq_data;
+mod freq_margins;
+mod freq_norms;
+mod freq_nyquist;
+mod freq_properties;
+mod freq_root_locus;
+mod freq_sensitivity;
