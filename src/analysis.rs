@@ -1,6 +1,8 @@
 //! Characterisation of LTI models: natural frequency and damping of every pole (`damp`),
-//! time constants of first-order factors, steady-state gains, and frequency-response helpers
-//! (Bode data).
+//! time constants of first-order factors and steady-state gains — each read in the model's time
+//! domain (discrete poles through the `s`-plane pole `ln z / Ts` they sample, as python-control's
+//! `damp`; the steady state at `z = 1`). Frequency-domain analysis (Bode data, margins, norms) is
+//! in [`freq`](crate::freq).
 
 use nalgebra::{DMatrix, FullPivLU};
 use num_complex::Complex64;
@@ -8,13 +10,15 @@ use num_complex::Complex64;
 use crate::error::{Error, Result, check_finite_matrix};
 use crate::linalg::balance::balanced_similarity;
 use crate::linalg::deflate::zero_part;
-use crate::linalg::phase::unwrap;
 use crate::linalg::tolerance::rounding_bound;
+use crate::lti::TimeDomain;
 use crate::poly::Poly;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
-/// Natural frequency, damping ratio and time constant of one pole.
+/// Natural frequency, damping ratio and time constant of one pole. For a discrete-time pole
+/// `z` they are those of the continuous-time pole `s = ln z / Ts` that `z = e^{s Ts}` samples
+/// (principal logarithm, as python-control's `damp`); `pole` is then `z`.
 ///
 /// Deserialisation (feature `serde`) reads the pole (finite) and recomputes the rest as
 /// [`damp`] does, so the undefined and infinite values (ζ of a pole at 0, τ of a pole on the
@@ -79,6 +83,61 @@ pub fn damp(poles: &[Complex64]) -> Vec<PoleInfo> {
             }
         })
         .collect()
+}
+
+/// `ω_n`, `ζ` and `τ` of every discrete-time pole `z` with sample time `ts`, through
+/// `s = ln z / Ts` (python-control's `damp` for discrete systems); `pole` keeps `z`.
+///
+/// A pole at `z = 0` (a pure delay, infinitely fast) gives `ω_n = ∞`, `ζ` NaN and `τ = 0`; a
+/// pole at `z = 1` (an integrator) `ω_n = 0` and `ζ` NaN; a negative real pole the Nyquist
+/// frequency `π / Ts` as its imaginary part.
+///
+/// ```
+/// use dynsys::analysis::damp_discrete;
+/// use dynsys::prelude::*;
+/// // the pair s = −1 ± 2j (ζ = 1/√5, ω_n = √5) sampled at Ts = 0.1 s: z = e^{s Ts}
+/// let ts = 0.1;
+/// let z = (Complex64::new(-1.0, 2.0) * ts).exp();
+/// let info = damp_discrete(&[z, z.conj()], ts);
+/// assert!((info[0].wn - 5f64.sqrt()).abs() < 1e-14);
+/// assert!((info[1].zeta - 1.0 / 5f64.sqrt()).abs() < 1e-14);
+/// assert!((info[0].time_constant - 1.0).abs() < 1e-14);
+/// ```
+pub fn damp_discrete(poles: &[Complex64], ts: f64) -> Vec<PoleInfo> {
+    poles
+        .iter()
+        .map(|&z| {
+            let s = z.ln() / ts;
+            PoleInfo {
+                pole: z,
+                ..damp(&[s])[0]
+            }
+        })
+        .collect()
+}
+
+/// [`damp`] or [`damp_discrete`], as the domain says.
+fn damp_in(poles: &[Complex64], domain: TimeDomain) -> Vec<PoleInfo> {
+    match domain {
+        TimeDomain::Continuous => damp(poles),
+        TimeDomain::Discrete { ts } => damp_discrete(poles, ts),
+    }
+}
+
+/// [`time_constants`] of the poles in `domain`: in discrete time those of the real poles
+/// `0 < z`, `z ≠ 1` (`τ = −Ts / ln z`), the poles `ln z / Ts` they sample.
+fn time_constants_in(poles: &[Complex64], domain: TimeDomain) -> Vec<f64> {
+    match domain {
+        TimeDomain::Continuous => time_constants(poles),
+        TimeDomain::Discrete { ts } => {
+            let s: Vec<Complex64> = poles
+                .iter()
+                .filter(|z| z.im == 0.0 && z.re > 0.0)
+                .map(|z| Complex64::new(z.re.ln() / ts, 0.0))
+                .collect();
+            time_constants(&s)
+        }
+    }
 }
 
 /// `ω_n` and `ζ` of the quadratic `a s² + b s + c = a (s² + 2ζω_n s + ω_n²)`, whatever its
@@ -160,48 +219,31 @@ pub fn logspace(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
             });
         }
     }
-    Ok(match n {
+    Ok(log_points(lo, hi, n))
+}
+
+/// [`logspace`] unchecked, for the crate's own grids (sizes and exponents it bounds itself).
+pub(crate) fn log_points(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    match n {
         0 => Vec::new(),
         1 => vec![10f64.powf(lo)],
         _ => (0..n)
             .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / (n - 1) as f64))
             .collect(),
-    })
-}
-
-/// Magnitude (dB) and phase (degrees, unwrapped) of a frequency response.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Bode {
-    /// Frequencies ω (rad/s).
-    pub w: Vec<f64>,
-    /// `20 log10 |G(jω)|`.
-    pub magnitude_db: Vec<f64>,
-    /// `arg G(jω)` in degrees, unwrapped along ω (no jumps of 360°).
-    pub phase_deg: Vec<f64>,
-}
-
-/// Bode data of a frequency response `g` taken at `w`.
-pub fn bode_from_response(w: &[f64], g: &[Complex64]) -> Bode {
-    let magnitude_db = g.iter().map(|z| 20.0 * z.norm().log10()).collect();
-    let mut phase_deg: Vec<f64> = g.iter().map(|z| z.arg().to_degrees()).collect();
-    unwrap(&mut phase_deg, 360.0);
-    Bode {
-        w: w.to_vec(),
-        magnitude_db,
-        phase_deg,
     }
 }
 
 impl TransferFunction {
-    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]).
+    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]; in discrete time [`damp_discrete`]).
     ///
     /// # Errors
     /// As [`TransferFunction::poles`].
     pub fn damp(&self) -> Result<Vec<PoleInfo>> {
-        Ok(damp(&self.poles()?))
+        Ok(damp_in(&self.poles()?, self.domain()))
     }
 
-    /// Time constants of the real non-zero poles ([`time_constants`]).
+    /// Time constants of the real non-zero poles ([`time_constants`]; in discrete time those
+    /// of the real poles `0 < z ≠ 1`, `−Ts / ln z`).
     ///
     /// ```
     /// use dynsys::prelude::*;
@@ -214,18 +256,28 @@ impl TransferFunction {
     /// # Errors
     /// As [`TransferFunction::poles`].
     pub fn time_constants(&self) -> Result<Vec<f64>> {
-        Ok(time_constants(&self.poles()?))
+        Ok(time_constants_in(&self.poles()?, self.domain()))
     }
 
-    /// Bode data at `w`.
-    pub fn bode(&self, w: &[f64]) -> Bode {
-        bode_from_response(w, &self.freq_response(w))
+    /// True if every pole has a negative real part (continuous time) or lies strictly inside
+    /// the unit circle (discrete time).
+    ///
+    /// # Errors
+    /// As [`TransferFunction::poles`].
+    pub fn is_stable(&self) -> Result<bool> {
+        let poles = self.poles()?;
+        Ok(match self.domain() {
+            TimeDomain::Continuous => poles.iter().all(|p| p.re < 0.0),
+            TimeDomain::Discrete { .. } => poles.iter().all(|p| p.norm() < 1.0),
+        })
     }
 }
 
 impl StateSpace {
     /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m), each entry the limit `s → 0+` of its
-    /// transfer function.
+    /// transfer function — in discrete time `C (I − A)⁻¹ B + D`, the gain at `z = 1`, each
+    /// entry the limit `z → 1+` (computed as below on `A − I`, whose poles at the origin are
+    /// those of A at 1).
     ///
     /// Without a pole at the origin, `A X = B` is solved on the balanced realisation (full
     /// pivoting). With `k` poles at the origin ([`poles`](StateSpace::poles) exactly 0), the
@@ -249,90 +301,108 @@ impl StateSpace {
         if n == 0 {
             return Ok(self.d().clone());
         }
-        let k = self
-            .poles()?
-            .iter()
-            .filter(|p| p.re == 0.0 && p.im == 0.0)
-            .count();
-        if k == 0 {
-            // on the balanced realisation: (T⁻¹ A T)(T⁻¹ X) = T⁻¹ B, C X = (C T)(T⁻¹ X)
-            let (a, t) = balanced_similarity(self.a());
-            let mut b = self.b().clone();
-            let mut c = self.c().clone();
-            for i in 0..n {
-                b.row_mut(i).unscale_mut(t[i]);
-                c.column_mut(i).scale_mut(t[i]);
-            }
-            let lu = FullPivLU::new(a);
-            if let Some(x) = lu.solve(&b) {
-                let g = self.d() - c * x;
-                check_finite_matrix("dc gain (it overflows f64)", &g)?;
-                return Ok(g);
-            }
-            return Err(Error::Singular {
-                what: "A in the dc gain −C A⁻¹ B + D (no pole at the origin, yet A is \
-                       singular to working precision)"
-                    .into(),
-            });
+        match self.domain() {
+            TimeDomain::Continuous => structural_dc_gain(self.a(), self.b(), self.c(), self.d()),
+            // G(1) = D + C (I − A)⁻¹ B = D − C (A − I)⁻¹ B, and z → 1+ is s = z − 1 → 0+
+            TimeDomain::Discrete { .. } => structural_dc_gain(
+                &(self.a() - DMatrix::<f64>::identity(n, n)),
+                self.b(),
+                self.c(),
+                self.d(),
+            ),
         }
-        let zp = zero_part(self.a(), k).ok_or_else(|| Error::Singular {
-            what: format!("the part of A without its {k} poles at the origin, in the dc gain"),
-        })?;
-        let (q1, q2) = (zp.q.columns(0, k), zp.q.columns(k, n - k));
-        let (b1, b2) = (q1.transpose() * self.b(), q2.transpose() * self.b());
-        let c1 = self.c() * q1;
-        let c2 = self.c() * q2 + &c1 * &zp.y;
-        let bh1 = &b1 - &zp.y * &b2;
-        let finite = self.d() - &c2 * &zp.m_inv * &b2;
-        // magnitudes for the rounding bounds of the polar coefficients Ĉ1 N^l B̂1
-        let (abs_c1, abs_n) = ((self.c().abs()) * q1.abs(), zp.n.abs());
-        let abs_b1 = q1.abs().transpose() * self.b().abs()
-            + zp.y.abs() * (q2.abs().transpose() * self.b().abs());
-        check_finite_matrix("dc gain (it overflows f64)", &finite)?;
-        let mut g = finite;
-        let (mut coef, mut mag) = (c1.clone() * &bh1, abs_c1.clone() * &abs_b1);
-        let mut nl = DMatrix::<f64>::identity(k, k);
-        let mut nl_abs = DMatrix::<f64>::identity(k, k);
-        let mut polar: Vec<(DMatrix<f64>, DMatrix<f64>)> = Vec::with_capacity(k);
-        for l in 0..k {
-            if l > 0 {
-                nl = &nl * &zp.n;
-                nl_abs = &nl_abs * &abs_n;
-                coef = &c1 * &nl * &bh1;
-                mag = &abs_c1 * &nl_abs * &abs_b1;
-            }
-            polar.push((coef.clone(), mag.clone()));
-        }
-        for i in 0..self.n_outputs() {
-            for j in 0..self.n_inputs() {
-                // the highest power of 1/s with a coefficient above its rounding bound
-                let lead = polar
-                    .iter()
-                    .rev()
-                    .find(|(c, m)| c[(i, j)].abs() > rounding_bound(2 * n + 2, m[(i, j)]));
-                if let Some((c, _)) = lead {
-                    g[(i, j)] = f64::INFINITY.copysign(c[(i, j)]);
-                }
-            }
-        }
-        Ok(g)
     }
-
-    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]).
+    /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]; in discrete time [`damp_discrete`]).
     ///
     /// # Errors
     /// As [`StateSpace::poles`].
     pub fn damp(&self) -> Result<Vec<PoleInfo>> {
-        Ok(damp(&self.poles()?))
+        Ok(damp_in(&self.poles()?, self.domain()))
     }
 
-    /// Time constants of the real non-zero poles ([`time_constants`]).
+    /// Time constants of the real non-zero poles ([`time_constants`]; in discrete time those
+    /// of the real poles `0 < z ≠ 1`, `−Ts / ln z`).
     ///
     /// # Errors
     /// As [`StateSpace::poles`].
     pub fn time_constants(&self) -> Result<Vec<f64>> {
-        Ok(time_constants(&self.poles()?))
+        Ok(time_constants_in(&self.poles()?, self.domain()))
     }
+}
+
+/// `−C A⁻¹ B + D`, each entry the limit `s → 0+` (see [`StateSpace::dc_gain`]); `n ≥ 1`.
+fn structural_dc_gain(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+) -> Result<DMatrix<f64>> {
+    let n = a.nrows();
+    let k = crate::linalg::eigen::eigenvalues(a)?
+        .iter()
+        .filter(|p| p.re == 0.0 && p.im == 0.0)
+        .count();
+    if k == 0 {
+        // on the balanced realisation: (T⁻¹ A T)(T⁻¹ X) = T⁻¹ B, C X = (C T)(T⁻¹ X)
+        let (a, t) = balanced_similarity(a);
+        let mut b = b.clone();
+        let mut c = c.clone();
+        for i in 0..n {
+            b.row_mut(i).unscale_mut(t[i]);
+            c.column_mut(i).scale_mut(t[i]);
+        }
+        let lu = FullPivLU::new(a);
+        if let Some(x) = lu.solve(&b) {
+            let g = d - c * x;
+            check_finite_matrix("dc gain (it overflows f64)", &g)?;
+            return Ok(g);
+        }
+        return Err(Error::Singular {
+            what: "A in the dc gain −C A⁻¹ B + D (no pole at the origin, yet A is \
+                   singular to working precision)"
+                .into(),
+        });
+    }
+    let zp = zero_part(a, k).ok_or_else(|| Error::Singular {
+        what: format!("the part of A without its {k} poles at the origin, in the dc gain"),
+    })?;
+    let (q1, q2) = (zp.q.columns(0, k), zp.q.columns(k, n - k));
+    let (b1, b2) = (q1.transpose() * b, q2.transpose() * b);
+    let c1 = c * q1;
+    let c2 = c * q2 + &c1 * &zp.y;
+    let bh1 = &b1 - &zp.y * &b2;
+    let finite = d - &c2 * &zp.m_inv * &b2;
+    // magnitudes for the rounding bounds of the polar coefficients Ĉ1 N^l B̂1
+    let (abs_c1, abs_n) = ((c.abs()) * q1.abs(), zp.n.abs());
+    let abs_b1 = q1.abs().transpose() * b.abs() + zp.y.abs() * (q2.abs().transpose() * b.abs());
+    check_finite_matrix("dc gain (it overflows f64)", &finite)?;
+    let mut g = finite;
+    let (mut coef, mut mag) = (c1.clone() * &bh1, abs_c1.clone() * &abs_b1);
+    let mut nl = DMatrix::<f64>::identity(k, k);
+    let mut nl_abs = DMatrix::<f64>::identity(k, k);
+    let mut polar: Vec<(DMatrix<f64>, DMatrix<f64>)> = Vec::with_capacity(k);
+    for l in 0..k {
+        if l > 0 {
+            nl = &nl * &zp.n;
+            nl_abs = &nl_abs * &abs_n;
+            coef = &c1 * &nl * &bh1;
+            mag = &abs_c1 * &nl_abs * &abs_b1;
+        }
+        polar.push((coef.clone(), mag.clone()));
+    }
+    for i in 0..c.nrows() {
+        for j in 0..b.ncols() {
+            // the highest power of 1/s with a coefficient above its rounding bound
+            let lead = polar
+                .iter()
+                .rev()
+                .find(|(c, m)| c[(i, j)].abs() > rounding_bound(2 * n + 2, m[(i, j)]));
+            if let Some((c, _)) = lead {
+                g[(i, j)] = f64::INFINITY.copysign(c[(i, j)]);
+            }
+        }
+    }
+    Ok(g)
 }
 
 #[cfg(test)]
@@ -350,15 +420,5 @@ mod tests {
             time_constants(&[Complex64::new(0.0, 0.0)]),
             Vec::<f64>::new()
         );
-    }
-
-    #[test]
-    fn phase_unwraps() {
-        // triple integrator-like phase: -270 degrees must not wrap to +90
-        let g = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
-        let w = logspace(-2.0, 3.0, 200).unwrap();
-        let b = g.bode(&w);
-        assert!((b.phase_deg.last().unwrap() + 270.0).abs() < 1.0);
-        assert!(b.phase_deg.windows(2).all(|p| p[1] <= p[0] + 1e-9));
     }
 }

@@ -17,7 +17,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use super::tolerance::rounding_bound;
+use super::tolerance::{REFINE_ISOLATION, REFINE_NOISE, rounding_bound};
 use super::wide::cdiv;
 
 /// Newton steps refining an eigenvalue: one or two take a backward-stable Schur eigenvalue to
@@ -112,15 +112,20 @@ pub(crate) fn evaluate(h: &DMatrix<f64>, mu: Complex64) -> Value {
 
 /// `mu` refined by up to [`REFINE_STEPS`] Newton steps on Hyman's `f`, each kept only if it
 /// reduces `|f|` and moves `mu` by less than half its distance to the nearest of `others`
-/// (so that it cannot jump to another eigenvalue); with the final value of `f` there.
+/// (so that it cannot jump to another eigenvalue); with the final value of `f` there. A
+/// value whose first step is not below [`REFINE_ISOLATION`] of that distance is a member of a
+/// cluster (a multiple eigenvalue split by rounding) and is returned unrefined; so is a value
+/// that the steps moved by less than its error radius at the end (`bound / |f'|`) when that
+/// radius is above [`REFINE_NOISE`] of its magnitude.
 pub(crate) fn refine(h: &DMatrix<f64>, mu: Complex64, others: &[Complex64]) -> (Complex64, Value) {
     let gap = others
         .iter()
         .map(|o| (o - mu).norm())
         .filter(|d| *d > 0.0)
         .fold(f64::INFINITY, f64::min);
-    let mut mu = mu;
-    let mut v = evaluate(h, mu);
+    let (mu0, v0) = (mu, evaluate(h, mu));
+    let (mut mu, mut v) = (mu0, v0);
+    let mut first = true;
     for _ in 0..REFINE_STEPS {
         if v.f.norm() == 0.0 || v.df.norm() == 0.0 {
             break;
@@ -130,6 +135,10 @@ pub(crate) fn refine(h: &DMatrix<f64>, mu: Complex64, others: &[Complex64]) -> (
         if !(step.re.is_finite() && step.im.is_finite()) || moved >= 0.5 * gap {
             break;
         }
+        if first && moved >= REFINE_ISOLATION * gap {
+            break;
+        }
+        first = false;
         let cand = mu - step;
         let vc = evaluate(h, cand);
         if vc.log2_abs() < v.log2_abs() {
@@ -141,6 +150,12 @@ pub(crate) fn refine(h: &DMatrix<f64>, mu: Complex64, others: &[Complex64]) -> (
         if step.norm() <= f64::EPSILON * mu.norm() {
             break;
         }
+    }
+    if (mu - mu0).norm() <= v.radius() && v.radius() > REFINE_NOISE * mu0.norm() {
+        // moved within its own (large) error radius: noise, not a correction, and it would
+        // break the backward stability of the set of Schur eigenvalues (a cluster of roots of
+        // a badly conditioned characteristic polynomial)
+        return (mu0, v0);
     }
     (mu, v)
 }

@@ -132,7 +132,18 @@ fn scaled_roots(q: &[f64], n: usize) -> Result<Vec<Complex64>> {
             comp[(i, i - 1)] = 1.0;
         }
         if let Some(eig) = schur_eigenvalues(comp) {
-            let mut r: Vec<Complex64> = eig.iter().map(|z| polish(q, *z, POLISH_STEPS)).collect();
+            let gap = |i: usize| {
+                eig.iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, o)| (o - eig[i]).norm())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let mut r: Vec<Complex64> = eig
+                .iter()
+                .enumerate()
+                .map(|(i, z)| polish(q, *z, POLISH_STEPS, gap(i)))
+                .collect();
             // polishing may break exact conjugacy; restore it
             symmetrize_conjugates(&mut r);
             let worst = r.iter().map(|z| backward_error(q, *z)).fold(0.0, f64::max);

@@ -18,7 +18,7 @@ use num_complex::Complex64;
 use super::conjugate::symmetrize_conjugates;
 #[cfg(test)]
 use super::roots::horner;
-use super::tolerance::DD_REAL_ROOT;
+use super::tolerance::{DD_REAL_ROOT, REFINE_ISOLATION, REFINE_NOISE, rounding_bound};
 
 /// Iterations of the f64 Aberth method at most (it converges cubically once the roots are
 /// separated; the Newton polygon's circles take it there in tens of iterations).
@@ -219,9 +219,21 @@ fn finish(q: &[f64], z: &mut [Complex64], accept: f64) {
 }
 
 /// Newton steps on `q` from `z` (with [`newton_ratio`], no overflow), each kept only if it
-/// lowers the backward error; at most `steps`.
-pub(crate) fn polish(q: &[f64], mut z: Complex64, steps: usize) -> Complex64 {
+/// lowers the backward error; at most `steps`. None when the first step is not below
+/// [`REFINE_ISOLATION`] of `gap`, the distance from `z` to the nearest other root: `z` is then
+/// a member of a cluster (a multiple root split by rounding) and Newton would bias it.
+///
+/// The polished root is reverted when it moved by less than its error radius
+/// `c n ε Σ |q_k| |z|^{n−k} / |q'(z)|` (the rounding bound of Horner's rule) and that radius
+/// is above [`REFINE_NOISE`] of its magnitude: the move is then noise of the evaluation, which
+/// would break the backward stability of the set of companion eigenvalues (clustered roots of
+/// a badly conditioned polynomial).
+pub(crate) fn polish(q: &[f64], mut z: Complex64, steps: usize, gap: f64) -> Complex64 {
+    let z0 = z;
     let (mut ratio, mut eta) = newton_ratio(q, z);
+    if ratio.norm() >= REFINE_ISOLATION * gap {
+        return z;
+    }
     for _ in 0..steps {
         if eta == 0.0 || !(ratio.re.is_finite() && ratio.im.is_finite()) {
             break;
@@ -236,7 +248,16 @@ pub(crate) fn polish(q: &[f64], mut z: Complex64, steps: usize) -> Complex64 {
             break;
         }
     }
-    z
+    let radius = if eta > 0.0 {
+        rounding_bound(2 * q.len(), ratio.norm() / eta)
+    } else {
+        0.0
+    };
+    if (z - z0).norm() <= radius && radius > REFINE_NOISE * z0.norm() {
+        z0
+    } else {
+        z
+    }
 }
 
 #[cfg(test)]

@@ -1,12 +1,13 @@
 //! [`Rk4`]: the fixed-step classic RK4 integrator and its run surface.
 
 use super::grid::Grid;
-use super::input::{Input, OnInput, StepInput, Zero};
+use super::input::Input;
 use super::kernel::{Stages, apply, stages};
 use super::nonlinear::{Dynamics, Rk4Work, Scalar};
-use super::plumbing::{Dims, Runner, Shape, Sink, Start};
+use super::plumbing::{Dims, Method, Sink, Start};
 use super::record::{Destination, Record};
-use super::response::{Response, StepOf};
+use super::response::Response;
+use super::simulator::{Simulator, check_dims};
 use super::stability::{largest_stable_step_of_modes, step_for_accuracy_of_modes};
 use super::system::Simulate;
 use crate::error::{Error, Result};
@@ -18,9 +19,12 @@ use crate::ss::StateSpace;
 /// ([`Record`]: a new or reused [`Response`], decimated, or streamed to a closure), and the
 /// conveniences named as python-control names them: [`step_response`](Self::step_response),
 /// [`impulse_response`](Self::impulse_response), [`initial_response`](Self::initial_response),
-/// [`forced_response`](Self::forced_response). Anything [`Simulate`] runs: [`StateSpace`]
-/// (the LTI fast path), any [`Dynamics`] model, the delay model. [`Rk4::step`] is one
-/// integration step, for code that steps a model itself.
+/// [`forced_response`](Self::forced_response) — the run surface of every method
+/// ([`Simulator`]; these are its methods for RK4). Anything [`Simulate`] runs: [`StateSpace`]
+/// (the LTI fast path), any [`Dynamics`] model, the delay model; a discrete-time
+/// [`StateSpace`] runs its own exact recursion on its samples `k Ts` (the step `h` plays no
+/// part there, see [`Simulator`]). [`Rk4::step`] is one integration step, for code that steps
+/// a model itself.
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -36,22 +40,44 @@ pub struct Rk4 {
     h: f64,
 }
 
-/// The part of a run that does not depend on where its samples go.
-struct Job<'a, S: ?Sized, I: ?Sized> {
-    system: &'a S,
-    input: &'a I,
-    x0: &'a [f64],
-    grid: Grid,
-}
-
-impl<S: Simulate + ?Sized, I: Input + ?Sized> Runner for Job<'_, S, I> {
-    fn run<K: Sink>(self, sink: &mut K) -> Result<()> {
-        let start = Start {
-            input: self.input,
-            x0: self.x0,
-            grid: &self.grid,
-        };
-        self.system.run_rk4(start, sink)
+impl<S: Simulate + ?Sized> Method<S> for Rk4 {
+    fn dims(&self, system: &S) -> Dims {
+        system.dims()
+    }
+    fn grid(&self, system: &S, t_end: f64) -> Result<Grid> {
+        match system.sample_time() {
+            Some(ts) => Grid::sampled(ts, 0.0, t_end),
+            None => Grid::new(self.h, 0.0, t_end),
+        }
+    }
+    fn run_start<I: Input + ?Sized, K: Sink>(
+        &self,
+        system: &S,
+        start: Start<'_, I>,
+        sink: &mut K,
+    ) -> Result<()> {
+        system.run_rk4(start, sink)
+    }
+    fn check_run<I: Input + ?Sized>(
+        &self,
+        system: &S,
+        grid: &Grid,
+        x0: &[f64],
+        input: &I,
+    ) -> Result<()> {
+        // RK4's stability region against the modes at the start (sim::stability); a
+        // discrete-time model runs its own recursion, the step plays no part
+        if system.sample_time().is_none()
+            && grid.n_steps > 0
+            && !system.checks_own_step()
+            && let Some(m) = system.modes_matrix(x0, input)
+        {
+            super::stability::check_step(grid.dt(), &m)?;
+        }
+        Ok(())
+    }
+    fn step_source(&self, system: &S, input: usize) -> Option<(StateSpace, bool)> {
+        system.step_source(input)
     }
 }
 
@@ -86,7 +112,8 @@ impl Rk4 {
     /// LTI models take the fast path (the RK4 step as a fixed linear map); nonlinear models
     /// the four stages, calling `f` exactly 4 times a step (the chapter's (4-229)), and n
     /// times more at the start (with dual numbers, for the Jacobian of the step check). Inputs are
-    /// sampled at `t`, `t + dt/2` and `t + dt`.
+    /// sampled at `t`, `t + dt/2` and `t + dt`. A discrete-time model runs its recursion on
+    /// its samples (see [`Simulator`]).
     ///
     /// Before the loop, the step is checked against RK4's stability region (see
     /// [`stability`](super::stability)): a step that makes a decaying or marginal mode of the
@@ -130,32 +157,7 @@ impl Rk4 {
         I: Input + ?Sized,
         D: Destination,
     {
-        let Dims { n, m, p } = system.dims();
-        check_dims(n, m, input.n_inputs(), x0)?;
-        input.check()?;
-        record.check()?;
-        let grid = self.grid(0.0, t_end)?;
-        check_input_at(input, m, 0.0)?;
-        if grid.n_steps > 0 {
-            // RK4's stability region against the modes at the start (sim::stability)
-            system.check_step(grid.dt(), x0, input)?;
-        }
-        let shape = Shape {
-            n_states: n,
-            n_outputs: p,
-            grid,
-        };
-        record
-            .receive(
-                shape,
-                Job {
-                    system,
-                    input,
-                    x0,
-                    grid,
-                },
-            )
-            .map_err(|e| blame_the_input(e, input, m, &grid))
+        Simulator::run(self, system, input, x0, t_end, record)
     }
 
     /// The largest step at which RK4 keeps every decaying and marginal mode of `system` stable,
@@ -229,7 +231,7 @@ impl Rk4 {
         x0: &[f64],
         t_end: f64,
     ) -> Result<Response> {
-        self.run(system, input, x0, t_end, Record::all())
+        Simulator::forced_response(self, system, input, x0, t_end)
     }
 
     /// Unit-step response on input `input` from rest (python-control's `step_response` for
@@ -244,22 +246,7 @@ impl Rk4 {
         input: usize,
         t_end: f64,
     ) -> Result<Response> {
-        let m = system.dims().m;
-        check_input_index(input, m)?;
-        let u = OnInput {
-            signal: StepInput::unit(),
-            index: input,
-            n: m,
-        };
-        let mut r = self.forced_response(system, &u, &vec![0.0; system.dims().n], t_end)?;
-        r.step_of = system.step_source(input).map(|(model, check_poles)| {
-            Box::new(StepOf {
-                model,
-                amplitude: 1.0,
-                check_poles,
-            })
-        });
-        Ok(r)
+        Simulator::step_response(self, system, input, t_end)
     }
 
     /// Free response from the initial state `x0` (python-control's `initial_response`).
@@ -272,13 +259,14 @@ impl Rk4 {
         x0: &[f64],
         t_end: f64,
     ) -> Result<Response> {
-        self.forced_response(system, &Zero(system.dims().m), x0, t_end)
+        Simulator::initial_response(self, system, x0, t_end)
     }
 
     /// Unit-impulse response on input `input` from rest, exact for LTI: the impulse moves
     /// the state to `x(0+) = B e_input` (the jump B·area, area 1) at t = 0, then the free
     /// response follows. The sample at t = 0 is `y(0+) = C B e_input` (the `D δ(t)` part of
-    /// the output is not a sample).
+    /// the output is not a sample). A discrete-time model gets the unit-area pulse
+    /// `u[0] = 1 / Ts` (as python-control).
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for a bad input index; otherwise as [`run`](Self::run).
@@ -288,9 +276,7 @@ impl Rk4 {
         input: usize,
         t_end: f64,
     ) -> Result<Response> {
-        check_input_index(input, model.n_inputs())?;
-        let x0: Vec<f64> = model.b().column(input).iter().copied().collect();
-        self.initial_response(model, &x0, t_end)
+        Simulator::<StateSpace>::impulse_response(self, model, input, t_end)
     }
 
     /// One classic RK4 step of `dx/dt = f(t, x, u)` from `(t, x)` with step `h`, in place:
@@ -306,7 +292,8 @@ impl Rk4 {
     /// finite.
     ///
     /// # Errors
-    /// [`Error::LengthMismatch`] if `x`, `work` or an input slice does not fit the model.
+    /// [`Error::LengthMismatch`] if `x`, `work` or an input slice does not fit the model;
+    /// [`Error::TooLarge`] for a work space that could not be allocated.
     ///
     /// ```
     /// use dynsys::sim::{Dynamics, Rk4, Rk4Work, Scalar};
@@ -376,43 +363,6 @@ impl Rk4 {
     }
 }
 
-/// Checks that the input is finite at `t`.
-fn check_input_at<I: Input + ?Sized>(input: &I, m: usize, t: f64) -> Result<()> {
-    let mut u = [0.0; 8];
-    let mut heap;
-    let u: &mut [f64] = if m <= u.len() {
-        &mut u[..m]
-    } else {
-        heap = vec![0.0; m];
-        &mut heap
-    };
-    input.eval(t, u);
-    match u.iter().position(|v| !v.is_finite()) {
-        Some(j) => Err(Error::NonFinite {
-            what: format!("input signal at t = {} (input {j})", crate::error::num(t)),
-            index: j,
-            value: u[j],
-        }),
-        None => Ok(()),
-    }
-}
-
-/// A run that diverged because its input stopped being finite says so: the input is sampled
-/// again at the times of the step that diverged.
-fn blame_the_input<I: Input + ?Sized>(e: Error, input: &I, m: usize, grid: &Grid) -> Error {
-    if let Error::Diverged { step, .. } = e
-        && step > 0
-    {
-        let (t0, t1) = (grid.time(step - 1), grid.time(step));
-        for t in [t0, 0.5 * (t0 + t1), t1] {
-            if let Err(blame) = check_input_at(input, m, t) {
-                return blame;
-            }
-        }
-    }
-    e
-}
-
 /// The modes of `system` at the start of a run from `x0` under `input`.
 fn modes_at<S: Simulate + ?Sized, I: Input + ?Sized>(
     system: &S,
@@ -431,35 +381,4 @@ fn modes_at<S: Simulate + ?Sized, I: Input + ?Sized>(
     crate::linalg::eigen::eigenvalues(&a).map_err(|e| Error::Invalid {
         what: format!("the modes at the start cannot be computed: {e}"),
     })
-}
-
-pub(crate) fn check_input_index(input: usize, m: usize) -> Result<()> {
-    if input >= m {
-        return Err(Error::IndexOutOfRange {
-            what: "input".into(),
-            index: input,
-            len: m,
-        });
-    }
-    Ok(())
-}
-
-/// Checks that an input signal and an initial state fit a model with `n` states and `m`
-/// inputs, and that `x0` is finite.
-pub(crate) fn check_dims(n: usize, m: usize, input_len: usize, x0: &[f64]) -> Result<()> {
-    if input_len != m {
-        return Err(Error::LengthMismatch {
-            what: "input signal (values per time must equal the model's inputs)".into(),
-            expected: m,
-            found: input_len,
-        });
-    }
-    if x0.len() != n {
-        return Err(Error::LengthMismatch {
-            what: "initial state x0 (length must equal the model's states)".into(),
-            expected: n,
-            found: x0.len(),
-        });
-    }
-    crate::error::check_finite("initial state x0", x0)
 }

@@ -25,8 +25,6 @@
 //! plane, so a step may also damp a growing mode: compare with a smaller step). A Jacobian
 //! that is not finite at the start (`√x` at `x = 0`) is not checked.
 
-use std::borrow::Cow;
-
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
@@ -216,8 +214,7 @@ pub(crate) fn check_step(h: f64, m: &DMatrix<f64>) -> Result<()> {
     Ok(())
 }
 
-/// The matrix whose eigenvalues are a system's modes, borrowed for LTI models.
-pub(crate) type ModesMatrix<'a> = Option<Cow<'a, DMatrix<f64>>>;
+pub(crate) use super::plumbing::ModesMatrix;
 
 /// The exact Jacobian `∂f/∂x` of a nonlinear model at `(t, x, u)` (forward-mode AD, one
 /// direction at a time); `None` if an entry is not finite.
