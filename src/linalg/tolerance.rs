@@ -228,6 +228,14 @@ pub(crate) const STEP_GROWTH: f64 = 1e-12;
 /// after which extra correction steps polish the result to rounding anyway.
 pub(crate) const NEWTON_TOLERANCE: f64 = 1e-12;
 
+/// A point the Newton equilibrium search ends at is an equilibrium only if the next Newton
+/// step is below `1e-6` of the unknowns' scale `max(1, max_k |z_k|)`: at a root of `f` with a
+/// regular Jacobian the step after convergence is rounding (`1e-16` relative), and still below
+/// `1e-6` for a Jacobian conditioned up to 1e10; where `f` only tends to 0 at infinity
+/// (`x' = 1/x`: the step doubles x, its residual 2e-13 at x = 4.4e12 passed the tolerance) the
+/// step is as large as the unknowns themselves.
+pub(crate) const EQUILIBRIUM_STEP: f64 = 1e-6;
+
 /// Sufficient-decrease constant `c` of the damped Newton step (Armijo): the step `α` is taken
 /// when `‖f(z + α dz)‖ ≤ (1 − c α) ‖f(z)‖`; `1e-4` is the customary value (Nocedal & Wright,
 /// *Numerical Optimization*, §3.1): almost any decrease counts.

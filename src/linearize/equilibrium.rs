@@ -19,7 +19,10 @@ pub enum Unknown {
 /// Settings of the Newton search of [`equilibrium_with`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EquilibriumOptions {
-    /// Converged when `max_i |f_i| <= tolerance` (default `1e-12`).
+    /// Converged when `max_i |f_i| <= tolerance · max(1, max_i |f_i(guess)|)` (default
+    /// `1e-12`): relative to the scale of `f` at the guess, absolute for `f` of order 1 and
+    /// below. The result is then polished to rounding, and checked to be an equilibrium (see
+    /// [`equilibrium`]).
     pub tolerance: f64,
     /// Newton iterations at most (default 50).
     pub max_iterations: usize,
@@ -90,8 +93,9 @@ pub struct Equilibrium {
 /// number of states; [`Error::IndexOutOfRange`] / [`Error::Invalid`] for a bad or repeated
 /// unknown; [`Error::NonFinite`] for a non-finite guess or `f`;
 /// [`Error::Singular`] when the Jacobian with respect to the unknowns is (numerically)
-/// singular at an iterate; [`Error::NotConverged`] when the iterations run out or no damped
-/// step reduces the residual.
+/// singular at an iterate; [`Error::NotConverged`] when the iterations run out, no damped
+/// step reduces the residual, or the point reached is no equilibrium (`|f|` small but the next
+/// Newton step not negligible against the unknowns: `x' = 1/x` tends to 0 only at infinity).
 pub fn equilibrium<D: Dynamics + ?Sized>(
     model: &D,
     x_guess: &[f64],
@@ -180,9 +184,11 @@ pub fn equilibrium_with<D: Dynamics + ?Sized>(
     residual(model, t, &x, &u, &mut f);
     check_finite("f(x, u) at the initial guess of the equilibrium search", &f)?;
     let mut r_inf = norm_inf(&f);
+    // the tolerance relative to the scale of f (at the guess)
+    let tolerance = options.tolerance * r_inf.max(1.0);
     let mut iterations = 0;
     let (mut xt, mut ut, mut ft) = (x.clone(), u.clone(), f.clone());
-    while r_inf > options.tolerance {
+    while r_inf > tolerance {
         if iterations == options.max_iterations {
             return Err(Error::NotConverged {
                 what: "Newton equilibrium search".into(),
@@ -236,6 +242,32 @@ pub fn equilibrium_with<D: Dynamics + ?Sized>(
         std::mem::swap(&mut u, &mut ut);
         std::mem::swap(&mut f, &mut ft);
         r_inf = norm_inf(&f);
+    }
+    // an equilibrium, not a point where f merely became small: the next Newton step must be
+    // negligible against the unknowns (x' = 1/x "converged" at x = 4.4e12, each step doubling x)
+    if r_inf > 0.0
+        && let Ok(dz) = newton_step(model, t, &x, &u, &f, unknowns, iterations)
+    {
+        let z: Vec<f64> = unknowns
+            .iter()
+            .map(|uk| match *uk {
+                Unknown::State(i) => x[i],
+                Unknown::Input(i) => u[i],
+            })
+            .collect();
+        let (step, scale) = (norm_inf(&dz), norm_inf(&z).max(1.0));
+        if !(step <= crate::linalg::tolerance::EQUILIBRIUM_STEP * scale) {
+            return Err(Error::NotConverged {
+                what: format!(
+                    "Newton equilibrium search: |f| = {} at the end, yet the next Newton step                      ({}) is not negligible against the unknowns ({}) — f tends to 0 without                      a root here (at infinity?), so this is no equilibrium",
+                    crate::error::num(r_inf),
+                    crate::error::num(step),
+                    crate::error::num(scale)
+                ),
+                iterations,
+                residual: r_inf,
+            });
+        }
     }
     let linearization = linearize_at(model, t, &x, &u)?;
     Ok(Equilibrium {

@@ -17,7 +17,7 @@ use crate::tf::TransferFunction;
 
 /// A SISO model in zero-pole-gain form, `G(s) = k Π(s − zᵢ) / Π(s − pⱼ)`.
 ///
-/// Validated by [`Zpk::new`]: finite values, complex zeros and poles in conjugate pairs (so
+/// Validated by [`Zpk::new`] (deserialisation too): finite values, complex zeros and poles in conjugate pairs (so
 /// that G is real). Zeros and poles are kept sorted by real part, then imaginary part, with
 /// each pair exactly conjugate.
 ///
@@ -34,10 +34,29 @@ use crate::tf::TransferFunction;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawZpk"))]
 pub struct Zpk {
     zeros: Vec<Complex64>,
     poles: Vec<Complex64>,
     gain: f64,
+}
+
+/// A [`Zpk`] as serialised, validated by [`Zpk::new`] on deserialisation (finite values,
+/// conjugate pairs).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawZpk {
+    zeros: Vec<Complex64>,
+    poles: Vec<Complex64>,
+    gain: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawZpk> for Zpk {
+    type Error = crate::error::Error;
+    fn try_from(r: RawZpk) -> Result<Zpk> {
+        Zpk::new(&r.zeros, &r.poles, r.gain)
+    }
 }
 
 impl Zpk {

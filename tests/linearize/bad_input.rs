@@ -345,3 +345,32 @@ impl Dynamics for Reciprocal {
         dx[0] = x[0].recip();
     }
 }
+
+/// `equilibrium` of x' = 1/x returned `Ok(x = 4.4e12)`: |f| = 2.3e-13 passed the absolute
+/// tolerance while every Newton step doubled x. No root: an error saying so.
+#[test]
+fn a_point_where_f_only_becomes_small_is_no_equilibrium() {
+    use dynsys::linearize::{Unknown, equilibrium};
+    let e = equilibrium(&Reciprocal, &[1.0], &[], &[Unknown::State(0)]).unwrap_err();
+    assert!(matches!(e, Error::NotConverged { .. }), "{e}");
+    assert!(e.to_string().contains("no equilibrium"), "{e}");
+    // a true root is still found, to rounding: x' = 1e6 (x − 2) scaled up, f of order 1e6
+    struct Big;
+    impl Dynamics for Big {
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn n_inputs(&self) -> usize {
+            0
+        }
+        fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+            dx[0] = (x[0] * x[0] - T::from(4.0)) * T::from(1e6);
+        }
+    }
+    let eq = equilibrium(&Big, &[100.0], &[], &[Unknown::State(0)]).unwrap();
+    assert!(
+        (eq.state[0] - 2.0).abs() <= 4.0 * f64::EPSILON,
+        "{}",
+        eq.state[0]
+    );
+}
