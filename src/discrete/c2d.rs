@@ -20,7 +20,9 @@ fn exp_or_err(m: &DMatrix<f64>, ts: f64) -> Result<DMatrix<f64>> {
     expm(m).ok_or_else(|| Error::InvalidParameter {
         name: "sample time Ts (or step h)".into(),
         value: ts,
-        reason: "e^{A Ts} overflows f64 (an unstable model sampled too slowly)".into(),
+        reason: "e^{A Ts} (or the hold's block exponential) overflows f64: an unstable model \
+                 sampled too slowly, or entries too large"
+            .into(),
     })
 }
 

@@ -80,18 +80,26 @@ pub(crate) fn balance(a: &mut DMatrix<f64>) -> DVector<f64> {
 /// The similar matrix `T⁻¹ A T` with `T = diag(t)` the power-of-two balancing of `A`
 /// ([`balance`]), and `t`.
 ///
-/// `A` is first divided by the power of two just below its largest entry (exact) and multiplied
-/// back after, so the balancing's row and column norms cannot overflow. A zero or empty matrix
-/// is returned as it is, with `t = 1`.
+/// Balanced as it is (the sums of absolute values cannot overflow for entries below
+/// `f64::MAX / n`); when an entry is larger, balanced once more after dividing by the power of
+/// two just below its largest entry (exact) and multiplying back. An empty matrix is returned
+/// as it is, with `t` empty.
 pub(crate) fn balanced_similarity(a: &DMatrix<f64>) -> (DMatrix<f64>, DVector<f64>) {
     let n = a.nrows();
     let mut a = a.clone();
     let mut t = DVector::from_element(n, 1.0);
+    if n == 0 {
+        return (a, t);
+    }
+    // unscaled first: dividing by the largest entry first pushed tiny entries next to huge
+    // ones below the subnormal range (5e-324 / 2^997 = 0), losing their product
+    t = balance(&mut a);
     let amax = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if n > 0 && amax > 0.0 {
+    if amax > f64::MAX / (n as f64) {
+        // sums of absolute values may have overflowed: again on the prescaled matrix
         let sigma = power_of_two_below(amax);
         a /= sigma;
-        t = balance(&mut a);
+        t.component_mul_assign(&balance(&mut a));
         a *= sigma;
     }
     (a, t)

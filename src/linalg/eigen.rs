@@ -60,8 +60,9 @@ fn computed(m: &DMatrix<f64>, scale: f64) -> Option<Vec<Computed>> {
 
 /// The eigenvalues of one irreducible diagonal block (k ≥ 2).
 ///
-/// Scaled by the power of two below its largest entry (exact; it keeps the balancing's norms
-/// finite), balanced ([`balance`]: powers of two, exact), reduced to real Schur form (retried once after a fixed Householder reflection,
+/// Balanced ([`balance`]: powers of two, exact), scaled by the power of two below its largest
+/// entry (exact but for entries pushed below the normal range, negligible by then) and balanced
+/// again, reduced to real Schur form (retried once after a fixed Householder reflection,
 /// which breaks exact structures the unshifted iteration stalls on), and each eigenvalue
 /// refined by Newton steps on Hyman's characteristic function of the balanced block when that
 /// is Hessenberg (a companion form, its transpose), else of its orthogonal Hessenberg form.
@@ -80,8 +81,14 @@ fn block_eigenvalues(b: DMatrix<f64>, scale: f64) -> Option<Vec<Computed>> {
             ]
         });
     }
-    let sigma = power_of_two_below(big);
-    let mut bs = b / sigma;
+    // balanced first (its sums of absolute values cannot overflow for finite entries below
+    // f64::MAX / k, and an index whose sums would is left alone), then scaled: scaling first
+    // pushed tiny entries below the subnormal range (5e-324 / 2^997 = 0) next to huge ones
+    // (1e300), losing their product — every eigenvalue of such a block became 0
+    let mut bs = b;
+    balance(&mut bs);
+    let sigma = power_of_two_below(amax(&bs));
+    bs /= sigma;
     balance(&mut bs);
     let schur =
         |x: DMatrix<f64>| nalgebra::linalg::Schur::try_new(x, SCHUR_CONVERGENCE, schur_budget(k));

@@ -27,6 +27,13 @@ use super::balance::balanced_similarity;
 use super::condition::invert_checked;
 use super::tolerance::{LOG_SERIES_RADIUS, SQRT_CONVERGED};
 
+/// Largest 1-norm of the (balanced) matrix handed to nalgebra's `exp` (2⁴⁰ ≈ 1e12): its norm
+/// estimates of powers up to the 10th stay far from overflow (1e120); beyond, the matrix is
+/// scaled down by a power of two first and the result squared back. Below it — every model
+/// sampled in the tests, the dc motor's `A Ts` reaches 1e4 — nalgebra's choice of scaling is
+/// kept unchanged.
+const EXPM_PRESCALE: f64 = 1099511627776.0;
+
 /// Largest number of square roots the logarithm takes (`‖M − I‖` halves at least each time
 /// once it is below 1; 64 would take any finite matrix far below 1/4).
 const MAX_SQUARE_ROOTS: usize = 64;
@@ -46,7 +53,22 @@ pub(crate) fn expm(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
         return None;
     }
     let (bal, t) = balanced_similarity(m);
-    let mut e = bal.exp();
+    // nalgebra's norm estimates take powers of M unscaled: beyond about 1e30 they overflow
+    // and its number of squarings saturates (a run with A h ~ 1e300 never ended). Larger
+    // matrices are halved here first, e^M = (e^{M / 2^j})^{2^j}, and squared back below.
+    let norm = one_norm(&bal);
+    let j = if norm > EXPM_PRESCALE {
+        (norm / EXPM_PRESCALE).log2().ceil() as i32
+    } else {
+        0
+    };
+    let mut e = (bal * 2f64.powi(-j)).exp();
+    for _ in 0..j {
+        e = &e * &e;
+        if !e.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+    }
     // e^M = T e^{T⁻¹ M T} T⁻¹: row i times t_i, column j divided by t_j (exact)
     for i in 0..n {
         for j in 0..n {

@@ -95,6 +95,12 @@ impl TryFrom<RawResponse> for Response {
     fn try_from(r: RawResponse) -> Result<Response> {
         let ns = r.n_samples;
         crate::error::check_length("sample times of a response", r.t.len(), ns)?;
+        // the signal counts are bounded even without samples (a response of 0 samples and
+        // usize::MAX states is no response a run makes)
+        crate::limits::check_storage(
+            "signals of a response (states + outputs)",
+            r.n_states as f64 + r.n_outputs as f64,
+        )?;
         for (what, v, k) in [("states", &r.x, r.n_states), ("outputs", &r.y, r.n_outputs)] {
             let want = k.checked_mul(ns).ok_or_else(|| Error::TooLarge {
                 what: format!("{what} of a response ({k} signals of {ns} samples)"),

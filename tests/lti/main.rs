@@ -13,3 +13,4 @@ mod chapter;
 mod hostile;
 mod properties;
 mod reference;
+mod serde_hostile;

@@ -17,5 +17,6 @@ mod alloc;
 mod batch;
 mod core;
 mod hostile;
+mod hostile_props;
 mod inputs;
 mod reference;
