@@ -132,6 +132,14 @@ fn sigma_max(m: &DMatrix<Complex64>) -> f64 {
     if m.is_empty() {
         return 0.0;
     }
+    // nalgebra's SVD panics on a NaN ("Singular value was NaN"): an entry that overflowed at
+    // a hostile model's frequency point is an infinite gain, a NaN an undefined one
+    if m.iter().any(|z| z.re.is_nan() || z.im.is_nan()) {
+        return f64::NAN;
+    }
+    if m.iter().any(|z| z.re.is_infinite() || z.im.is_infinite()) {
+        return f64::INFINITY;
+    }
     m.clone().singular_values().max()
 }
 
