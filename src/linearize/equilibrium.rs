@@ -256,7 +256,7 @@ pub fn equilibrium_with<D: Dynamics + ?Sized>(
             })
             .collect();
         let (step, scale) = (norm_inf(&dz), norm_inf(&z).max(1.0));
-        if !(step <= crate::linalg::tolerance::EQUILIBRIUM_STEP * scale) {
+        if step.is_nan() || step > crate::linalg::tolerance::EQUILIBRIUM_STEP * scale {
             return Err(Error::NotConverged {
                 what: format!(
                     "Newton equilibrium search: |f| = {} at the end, yet the next Newton step                      ({}) is not negligible against the unknowns ({}) — f tends to 0 without                      a root here (at infinity?), so this is no equilibrium",

@@ -125,7 +125,7 @@ impl Rk4 {
     /// the loop); [`Error::NonFinite`] for a non-finite `x0`, for an input that is not finite
     /// (at t = 0, or at a step that then diverged) and for an output that is not finite (a
     /// non-finite input through D, a model's `outputs`); [`Error::IndexOutOfRange`] for an
-    /// [`OnInput`] beyond its inputs; [`Error::UnstableStep`] for a
+    /// [`OnInput`](super::OnInput) beyond its inputs; [`Error::UnstableStep`] for a
     /// step beyond RK4's stability region; [`Error::TooLarge`] for more steps than
     /// [`MAX_STEPS`](crate::limits::MAX_STEPS) or more values to store than
     /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES); [`Error::Diverged`] if the

@@ -89,7 +89,7 @@ fn first_exit(f: impl Fn(f64) -> bool) -> f64 {
 }
 
 /// The largest step at which the mode `λ` (decaying or marginal) stays stable under RK4: the
-/// first `h` with `|R(hλ)| > 1` (beyond [`STEP_GROWTH`]). `∞` for `λ = 0` (RK4 integrates a
+/// first `h` with `|R(hλ)| > 1` (beyond a growth of 1e-12, rounding). `∞` for `λ = 0` (RK4 integrates a
 /// constant exactly) and for growing modes (not judged).
 ///
 /// ```

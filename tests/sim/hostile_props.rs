@@ -198,9 +198,12 @@ mod json {
     use super::*;
     use dynsys::sim::{Grid, StepInfo, StepInfoOptions};
 
+    /// Whether a text is refused as the type it is read as.
+    type Refused = fn(&str) -> bool;
+
     #[test]
     fn malformed_run_values_are_errors() {
-        let cases: [(&str, fn(&str) -> bool); 12] = [
+        let cases: [(&str, Refused); 12] = [
             // Response: lengths that do not fit the counts
             (
                 r#"{"t":[0.0,1.0],"x":[0.0],"y":[0.0,1.0],"n_states":1,"n_outputs":1,"n_samples":2}"#,
