@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 
 /// The bandwidth: the first frequency where `|G(jω)|` falls below the DC gain by 3 dB
 /// (`|G(0)| · 10^{−3/20}`, python-control's and MATLAB's `bandwidth(sys)`); `∞` if it never
-/// does. Found by root finding from a scan of the response and, for a rational model, from the
+/// does (in discrete time: below `|G(1)|`, on `0 < ω ≤ π/Ts`). Found by root finding from a scan of the response and, for a rational model, from the
 /// real roots of `|N(jω)|² − ℓ²|D(jω)|²` (ℓ the level), each polished by Brent's method, so a
 /// crossing between grid points is not missed.
 ///
@@ -52,6 +52,5 @@ pub fn bandwidth_with_drop<M: FrequencyDomain + ?Sized>(sys: &M, db_drop: f64) -
     let scan = Scan::of(&ch, level)?;
     Ok(level_crossings(&ch, &scan, level)
         .first()
-        .copied()
-        .unwrap_or(f64::INFINITY))
+        .map_or(f64::INFINITY, |x| ch.frequency(*x)))
 }

@@ -141,10 +141,7 @@ pub fn bode<M: FrequencyDomain + ?Sized>(sys: &M, w: &[f64]) -> Result<BodeMatri
     check_grid(w)?;
     let model = sys.freq_model()?;
     let (p, m) = (model.n_outputs(), model.n_inputs());
-    let values: Vec<DMatrix<Complex64>> = w
-        .iter()
-        .map(|&wk| model.eval(Complex64::new(0.0, wk)))
-        .collect();
+    let values: Vec<DMatrix<Complex64>> = w.iter().map(|&wk| model.response(wk)).collect();
     let mut channels = Vec::with_capacity(p * m);
     for o in 0..p {
         for i in 0..m {

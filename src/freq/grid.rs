@@ -60,7 +60,6 @@ pub(crate) fn check_grid(w: &[f64]) -> Result<()> {
 /// The automatic frequency grid of a model (rad/s, increasing): python-control's range, denser,
 /// resolving every lightly damped pole and zero.
 ///
-///
 /// The automatic range is python-control's rule of thumb (`_default_frequency_range`): one
 /// decade beyond the smallest and the largest non-zero pole or zero magnitude, rounded to whole
 /// decades (`logspace(-1, 1)` without features). python-control then spaces 1 000 points evenly
@@ -72,6 +71,12 @@ pub(crate) fn check_grid(w: &[f64]) -> Result<()> {
 /// pairs on the imaginary axis get points at relative distances `1e-6 … 0.3` on both sides of
 /// `ω_n` (never `ω_n` itself, where the response is infinite). A delay `τ` adds the feature
 /// `1/τ`, where its phase lag reaches one radian.
+///
+/// A discrete model's range is python-control 0.10.2's for discrete time: one decade beyond
+/// `|ln |z|| / Ts` of its poles and zeros (not at 0, not on the unit circle), rounded, widened
+/// to contain `0.9 π/Ts`; its lightly damped roots are refined as those of their continuous
+/// equivalents `ln(z)/Ts`; the grid ends at the Nyquist frequency `π/Ts` (python-control's
+/// stops below it), or just below it (`(1 − 10⁻⁶) π/Ts`) when a pole sits at `z = −1`.
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -98,6 +103,9 @@ pub fn frequency_grid<M: FrequencyDomain + ?Sized>(sys: &M) -> Result<Vec<f64>> 
 
 /// The automatic grid of a model (see [`frequency_grid`]).
 pub(crate) fn model_grid(model: &Model) -> Result<Vec<f64>> {
+    if let Some(ts) = model.domain().sample_time() {
+        return sampled_grid(model, ts);
+    }
     let mut roots = Vec::new();
     for o in 0..model.n_outputs() {
         for i in 0..model.n_inputs() {
@@ -126,6 +134,64 @@ fn delay_features(model: &Model) -> Vec<f64> {
     if t > 0.0 { vec![1.0 / t] } else { vec![] }
 }
 
+/// A root of a discrete channel is left out of python-control's range when its magnitude is
+/// within `1e-10` of 1 (python-control's test; on the unit circle `ln |z|` is 0).
+const PC_AT_ONE: f64 = 1e-10;
+
+/// The automatic grid of a discrete model (see [`frequency_grid`]).
+fn sampled_grid(model: &Model, ts: f64) -> Result<Vec<f64>> {
+    let nyquist = std::f64::consts::PI / ts;
+    let mut roots = Vec::new();
+    let mut at_minus_one = false;
+    for o in 0..model.n_outputs() {
+        for i in 0..model.n_inputs() {
+            let ch = model.channel(o, i)?;
+            at_minus_one |= ch.pole_at_nyquist();
+            if let Some(g) = ch.own_rational() {
+                roots.extend(channel_roots(g)?);
+            }
+        }
+    }
+    // python-control 0.10.2's range: |ln |z|| / Ts of the roots (not at 0, not on the unit
+    // circle), a decade beyond, rounded, and 0.9 π/Ts inside
+    let mags: Vec<f64> = roots
+        .iter()
+        .map(|z| z.norm())
+        .filter(|m| *m > 0.0 && (m - 1.0).abs() >= PC_AT_ONE)
+        .map(|m| (m.ln() / ts).abs())
+        .filter(|m| m.is_finite() && *m > 0.0)
+        .collect();
+    let interesting = (0.9 * nyquist).log10();
+    let (lo, hi) = decade_range(&mags);
+    let (lo, hi) = (lo.min(interesting), hi.max(interesting));
+    // the resonances of the continuous equivalents s = ln(z) / Ts
+    let equivalents: Vec<Complex64> = roots.iter().map(|z| z.ln() / ts).collect();
+    let mut w = fill_grid(lo, hi, &equivalents);
+    w.retain(|x| *x < nyquist);
+    // ending at the Nyquist frequency, or just below it at a pole z = −1 (infinite there)
+    w.push(if at_minus_one {
+        nyquist * (1.0 - 1e-6)
+    } else {
+        nyquist
+    });
+    w.dedup_by(|b, a| (*b - *a).abs() <= SAME_FREQUENCY * a.abs());
+    Ok(w)
+}
+
+/// python-control's range of decades: one beyond the smallest and the largest of `mags`,
+/// rounded to whole decades; `(−1, 1)` without any.
+fn decade_range(mags: &[f64]) -> (f64, f64) {
+    if mags.is_empty() {
+        return (-1.0, 1.0);
+    }
+    let min = mags.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = mags.iter().copied().fold(0.0, f64::max);
+    (
+        (min.log10() - 1.0).round_ties_even(),
+        (max.log10() + 1.0).round_ties_even(),
+    )
+}
+
 /// The grid of [`frequency_grid`] for poles and zeros `roots` and extra feature
 /// frequencies `extra` (rad/s).
 pub(crate) fn grid_from_features(roots: &[Complex64], extra: &[f64]) -> Vec<f64> {
@@ -135,16 +201,13 @@ pub(crate) fn grid_from_features(roots: &[Complex64], extra: &[f64]) -> Vec<f64>
         .chain(extra.iter().copied())
         .filter(|m| m.is_finite() && *m > 0.0)
         .collect();
-    let (lo, hi) = if mags.is_empty() {
-        (-1.0, 1.0)
-    } else {
-        let min = mags.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = mags.iter().copied().fold(0.0, f64::max);
-        (
-            (min.log10() - 1.0).round_ties_even(),
-            (max.log10() + 1.0).round_ties_even(),
-        )
-    };
+    let (lo, hi) = decade_range(&mags);
+    fill_grid(lo, hi, roots)
+}
+
+/// 100 points a decade from `10^lo` to `10^hi` with the refinement around the lightly damped
+/// `roots` inside that range, sorted, duplicates merged.
+fn fill_grid(lo: f64, hi: f64, roots: &[Complex64]) -> Vec<f64> {
     let n = ((hi - lo) * POINTS_PER_DECADE).round() as usize + 1;
     let mut w = crate::analysis::logspace(lo, hi, n.max(2));
     for r in roots {

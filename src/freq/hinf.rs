@@ -5,6 +5,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::FrequencyDomain;
+use super::cayley;
 use super::grid::{channel_roots, grid_from_features};
 use super::model::Model;
 use super::solve::{bracket_around, brent_max, brent_root};
@@ -39,10 +40,12 @@ const SAMPLED_MAX_POINTS: usize = 400_000;
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Peak {
-    /// `max_ω σ_max(G(jω))` (∞ for a pole on the axis or an improper model).
+    /// `max_ω σ_max(G(jω))` (∞ for a pole on the axis or an improper model); in discrete time
+    /// `max σ_max(G(e^{jωTs}))` over `0 ≤ ω ≤ π/Ts` (∞ for a pole on the unit circle).
     pub value: f64,
-    /// The frequency of the peak (rad/s; `∞` when the supremum is the limit `ω → ∞`, NaN when
-    /// the value is infinite because the model is unstable).
+    /// The frequency of the peak (rad/s; `∞` when the supremum is the limit `ω → ∞`, in
+    /// discrete time at most `π/Ts`; NaN when the value is infinite because the model is
+    /// unstable).
     pub frequency: f64,
 }
 
@@ -71,6 +74,13 @@ pub struct Peak {
 /// spaced so that no step lets a delay turn the phase by more than 22.5°, refined by Brent's
 /// search (frequency to `√ε`).
 ///
+/// A discrete model's peak over `0 ≤ ω ≤ π/Ts` is the same iteration on the Cayley image of
+/// its realisation, `A_c = (A + I)⁻¹(A − I)`, `B_c = √2 (A + I)⁻¹B`, `C_c = √2 C(A + I)⁻¹`,
+/// `D_c = D − C(A + I)⁻¹B` (its response at `jν` is the discrete one at `ω = 2 atan(ν)/Ts`),
+/// the value then taken on the model itself at `e^{jωTs}`; a pole at `z = −1` gives `∞` at
+/// `π/Ts` (the map does not exist there), a pole on the unit circle `∞` at its frequency.
+/// python-control: `linfnorm` (slycot `ab13dd`).
+///
 /// ```
 /// use dynsys::prelude::*;
 /// use dynsys::freq::peak_gain;
@@ -87,6 +97,9 @@ pub struct Peak {
 /// transfer function with non-finite coefficients.
 pub fn peak_gain<M: FrequencyDomain + ?Sized>(sys: &M) -> Result<Peak> {
     let model = sys.freq_model()?;
+    if let Some(ts) = model.domain().sample_time() {
+        return discrete_peak(&model, ts);
+    }
     match model.state_space() {
         Ok(Some(ss)) => level_set_peak(&ss),
         Ok(None) => sampled_peak(&model),
@@ -115,7 +128,7 @@ pub fn peak_gain<M: FrequencyDomain + ?Sized>(sys: &M) -> Result<Peak> {
 /// As [`peak_gain`].
 pub fn hinf_norm<M: FrequencyDomain + ?Sized>(sys: &M) -> Result<Peak> {
     let model = sys.freq_model()?;
-    if model.poles()?.iter().any(|p| p.re >= 0.0) {
+    if model.has_unstable_pole()? {
         return Ok(Peak {
             value: f64::INFINITY,
             frequency: f64::NAN,
@@ -266,6 +279,36 @@ fn level_set_peak(ss: &StateSpace) -> Result<Peak> {
     }
     Ok(Peak {
         value,
+        frequency: w,
+    })
+}
+
+/// The peak of a discrete model: Bruinsma–Steinbuch on the Cayley image of its realisation
+/// (see [`peak_gain`]), the value then evaluated on the model itself at `z = e^{jωTs}`.
+fn discrete_peak(model: &Model, ts: f64) -> Result<Peak> {
+    let nyquist = std::f64::consts::PI / ts;
+    let Some(ss) = model.state_space()? else {
+        return Err(Error::Invalid {
+            what: "peak gain: a discrete model must be rational".into(),
+        });
+    };
+    if cayley::realisation_pole_at_minus_one(ss.a()) {
+        // infinite gain at the Nyquist frequency, where the map has no realisation
+        return Ok(Peak {
+            value: f64::INFINITY,
+            frequency: nyquist,
+        });
+    }
+    let p = level_set_peak(&cayley::map_ss(&ss)?)?;
+    let w = cayley::to_frequency(p.frequency, ts);
+    if !p.value.is_finite() {
+        return Ok(Peak {
+            value: p.value,
+            frequency: w,
+        });
+    }
+    Ok(Peak {
+        value: sigma_max(&model.response(w)),
         frequency: w,
     })
 }

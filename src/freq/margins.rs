@@ -1,5 +1,7 @@
 //! Stability margins of a loop under negative unity feedback ([`stability_margins`]).
 
+use std::f64::consts::PI;
+
 use num_complex::Complex64;
 
 use super::FrequencyDomain;
@@ -7,6 +9,10 @@ use super::crossings::{Scan, closest_to_minus_one, level_crossings, real_axis_cr
 use super::model::Channel;
 use super::nyquist::{THROUGH_MINUS_ONE_MESSAGE, nyquist_of};
 use crate::error::Result;
+
+/// A crossing found within `1e-12` relative of the Nyquist frequency is the crossing there
+/// (found twice: by root finding near `ν = ∞` and as `G(−1)`).
+const SAME: f64 = 1e-12;
 
 /// A phase crossover: `L(jω)` real and not positive.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,10 +129,25 @@ pub fn stability_margins<M: FrequencyDomain + ?Sized>(l: &M) -> Result<Margins> 
 /// [`stability_margins`] of a channel.
 pub(crate) fn margins_of(ch: &Channel) -> Result<Margins> {
     let scan = Scan::of(ch, 1.0)?;
-    let phase_crossovers: Vec<PhaseCrossover> = real_axis_crossings(ch, &scan)
+    // found at points x of the working axis (x = ω, or ν = tan(ωTs/2) in discrete time),
+    // reported at ω
+    let mut real = real_axis_crossings(ch, &scan);
+    if let Some(ts) = ch.sample_time() {
+        // G(e^{jπ}) = G(−1) is real: the curve crosses the real axis at the Nyquist
+        // frequency (ν = ∞), unless a pole sits there
+        let at_nyquist = ch.response(PI / ts);
+        let found = real
+            .last()
+            .is_some_and(|x| ch.frequency(*x) >= (1.0 - SAME) * PI / ts);
+        if !ch.pole_at_nyquist() && at_nyquist.re.is_finite() && !found {
+            real.push(f64::INFINITY);
+        }
+    }
+    let phase_crossovers: Vec<PhaseCrossover> = real
         .into_iter()
-        .filter_map(|w| {
-            let v = ch.at(w);
+        .filter_map(|x| {
+            let w = ch.frequency(x);
+            let v = ch.response(w);
             (v.re <= 0.0).then(|| PhaseCrossover {
                 w,
                 gain: v.re,
@@ -136,8 +157,9 @@ pub(crate) fn margins_of(ch: &Channel) -> Result<Margins> {
         .collect();
     let gain_crossovers: Vec<GainCrossover> = level_crossings(ch, &scan, 1.0)
         .into_iter()
-        .map(|w| {
-            let v = ch.at(w);
+        .map(|x| {
+            let v = ch.at(x);
+            let w = ch.frequency(x);
             let pm = (v.arg().to_degrees()).rem_euclid(360.0) - 180.0;
             GainCrossover {
                 w,
@@ -146,7 +168,8 @@ pub(crate) fn margins_of(ch: &Channel) -> Result<Margins> {
             }
         })
         .collect();
-    let (stability_margin, stability_margin_frequency) = closest_to_minus_one(ch, &scan);
+    let (stability_margin, x_ms) = closest_to_minus_one(ch, &scan);
+    let stability_margin_frequency = ch.frequency(x_ms);
     let stable = closed_loop_stable(ch)?;
 
     let (gain_margin, phase_crossover) = phase_crossovers
@@ -190,6 +213,17 @@ pub(crate) fn margins_of(ch: &Channel) -> Result<Margins> {
 /// roots of `D + N`), from the Nyquist count with delays (`None` where the open loop's unstable
 /// poles cannot be counted).
 fn closed_loop_stable(ch: &Channel) -> Result<Option<bool>> {
+    if ch.sample_time().is_some() {
+        // the roots of D(z) + N(z) inside the unit circle
+        let Some(g) = ch.own_rational() else {
+            return Ok(None);
+        };
+        let cl = g.num() + g.den();
+        if cl.degree() == 0 {
+            return Ok(Some(!cl.is_zero()));
+        }
+        return Ok(Some(cl.roots()?.iter().all(|p| p.norm() < 1.0)));
+    }
     match ch.rational() {
         Some(g) => {
             let cl = g.num() + g.den();

@@ -26,9 +26,44 @@
 //! feedback pass `−L`), as python-control and MATLAB. A SISO function given a MIMO model is an
 //! error naming its size: pick a channel with `select_outputs` / `select_inputs`.
 //!
-//! **Discrete time.** Every function evaluates a model through one place (the private
-//! `model` file): a discrete-time model plugs in there by evaluating at `z = e^{jωTs}`, its
-//! grids ending at the Nyquist frequency `π/Ts`.
+//! **Discrete time.** Every function takes discrete-time models ([`TimeDomain::Discrete`](crate::TimeDomain::Discrete)) too:
+//! the response is `G(e^{jωTs})`, the automatic grids end at the Nyquist frequency `π/Ts`
+//! (python-control's range, which stops below it), and everything found by root finding is
+//! found on the Cayley (bilinear) image `G_c(s) = G((1 + s)/(1 − s))`: the map takes the unit
+//! circle onto the imaginary axis, `e^{jωTs} ↦ jν`, `ν = tan(ωTs/2)`, and the outside of the
+//! circle onto the right half-plane, so the crossings, the continuous phase, the
+//! Bruinsma–Steinbuch iteration (on `A_c = (A + I)⁻¹(A − I)`, `B_c = √2 (A + I)⁻¹B`,
+//! `C_c = √2 C(A + I)⁻¹`, `D_c = D − C(A + I)⁻¹B`) and the Nyquist count apply unchanged, and
+//! each frequency found is taken back by `ω = 2 atan(ν)/Ts` and evaluated on the model itself.
+//! Where a discrete analysis differs:
+//! * `G(−1)` is real: when it is negative the curve crosses the negative real axis at `π/Ts`,
+//!   a phase crossover and a critical gain of the root locus (a branch leaving the unit circle
+//!   at `z = −1`); python-control's `stability_margins` keeps only `0 ≤ ωTs < π` and misses it.
+//! * The delay margin is in seconds, `PM/ω_c` as in continuous time: on the unit circle a delay
+//!   of `k` samples `z^{−k}` is `e^{−jωkTs}`, so `k Ts` equal to it puts −1 on the curve.
+//!   MATLAB's `allmargin` gives it in sample periods (divide by `Ts`); python-control's
+//!   `stability_margins` has no delay margin.
+//! * The H2 norm is from the discrete Gramian, `‖G‖₂² = trace(D Dᵀ + C P Cᵀ)`, finite with a
+//!   direct feedthrough; stability means poles inside the unit circle (H∞, H2, the Nyquist
+//!   count, the root locus' stable gains).
+//! * A pole at `z = −1` (infinite gain at `π/Ts`, a pole at `s = ∞` of the image) is handled
+//!   explicitly: the peak gain is `∞` at `π/Ts`, the automatic grid stops just below it, a
+//!   Nyquist count is an error.
+//! * A discrete model is never combined with a continuous one or a delay model: the
+//!   interconnections (`series`, `feedback`, the sensitivity functions) return
+//!   [`Error::TimeDomainMismatch`](crate::Error::TimeDomainMismatch) naming both domains.
+//!
+//! ```
+//! use dynsys::prelude::*;
+//! use dynsys::freq::stability_margins;
+//! // the same PI loop around the dc motor, sampled at 10 ms by a zero-order hold
+//! let motor = TransferFunction::new(&[2.0], &[0.5, 1.0])?.c2d(0.01, C2d::Zoh)?;
+//! let pi = TransferFunction::new_discrete(&[0.8, -0.78], &[1.0, -1.0], 0.01)?; // 0.8 + 0.02/(z - 1)
+//! let m = stability_margins(&pi.series(&motor)?)?;
+//! assert_eq!(m.stable, Some(true));
+//! assert!(m.phase_margin > 60.0 && m.gain_crossover < std::f64::consts::PI / 0.01);
+//! # Ok::<(), dynsys::Error>(())
+//! ```
 //!
 //! ```
 //! use dynsys::prelude::*;
@@ -44,7 +79,7 @@
 //! ```
 //!
 //! ## Files
-//! `model` (what is evaluated), `hessenberg` (fast evaluation of a realisation), `grid` (grid checks, the automatic grid), `solve` (Brent's
+//! `model` (what is evaluated), `cayley` (the bilinear map of a discrete model), `hessenberg` (fast evaluation of a realisation), `grid` (grid checks, the automatic grid), `solve` (Brent's
 //! root finding and maximisation), `phase` (continuous phase), `bode`, `crossings` (every root
 //! on the frequency axis), `nyquist`, `margins`, `bandwidth`, `hinf` (peak gain, H∞), `h2`
 //! (H2 from the Gramian), `sensitivity`, `root_locus`.
@@ -55,6 +90,7 @@ use crate::tf::TransferFunction;
 
 mod bandwidth;
 mod bode;
+mod cayley;
 mod crossings;
 mod grid;
 mod h2;

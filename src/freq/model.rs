@@ -6,16 +6,26 @@
 //!
 //! Every function of [`freq`](super) evaluates a model at points `s` of the complex plane (on
 //! the frequency axis `s = jω`, or next to it where a Nyquist contour is indented) through
-//! [`Model::eval`] and [`Channel::eval`]; a discrete-time model plugs in here, by evaluating at
-//! `z = e^{jωTs}` instead.
+//! [`Model::eval`] and [`Channel::eval`].
+//!
+//! **Discrete time.** A discrete-time model is evaluated at `z = e^{jωTs}` on the unit circle
+//! ([`Model::response`]); its channels ([`Channel`]) are seen through the Cayley map
+//! `z = (1 + s)/(1 − s)` of [`cayley`](super::cayley): [`Channel::eval`] at a point `s` of the
+//! mapped plane evaluates the discrete model itself at `z = (1 + s)/(1 − s)`, and
+//! [`Channel::rational`] is the mapped transfer function `G((1 + s)/(1 − s))`. So every
+//! algorithm written for the frequency axis `s = jν` (crossings, continuous phase, the Nyquist
+//! count) runs unchanged on a discrete channel; [`Channel::frequency`] takes its answers back
+//! to `ω = 2 atan(ν)/Ts`, and [`Channel::own_rational`] is the channel in `z`.
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use super::cayley;
 use super::hessenberg::{Hessenberg, cdiv};
 use crate::delay::DelayedSystem;
 use crate::error::{Error, Result};
 use crate::linalg::balance::balanced_similarity;
+use crate::lti::TimeDomain;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
@@ -33,6 +43,7 @@ impl FreqModel for TransferFunction {
         self.check()?;
         Ok(Model {
             kind: Kind::Tf(self.clone()),
+            domain: self.domain(),
         })
     }
 }
@@ -42,6 +53,7 @@ impl FreqModel for StateSpace {
         let g = balanced(self)?;
         let h = Box::new(Hessenberg::of(&g));
         Ok(Model {
+            domain: self.domain(),
             kind: Kind::Ss(g, h),
         })
     }
@@ -49,12 +61,17 @@ impl FreqModel for StateSpace {
 
 impl FreqModel for DelayedSystem {
     fn freq_model(&self) -> Result<Model> {
+        if self.core().is_discrete() {
+            // a discrete delay model has no delays (its delays would be z^-k): it is its core
+            return self.core().freq_model();
+        }
         let core = Hessenberg::of(&balanced(self.core())?);
         Ok(Model {
             kind: Kind::Delayed(Box::new(Delayed {
                 sys: self.clone(),
                 core,
             })),
+            domain: TimeDomain::Continuous,
         })
     }
 }
@@ -99,7 +116,7 @@ fn balanced(g: &StateSpace) -> Result<StateSpace> {
         b.row_mut(i).unscale_mut(t[i]);
         c.column_mut(i).scale_mut(t[i]);
     }
-    StateSpace::new(a, b, c, g.d().clone())
+    Ok(StateSpace::new(a, b, c, g.d().clone())?.in_domain(g.domain()))
 }
 
 /// `G(s)` of a transfer function, infinite (not NaN) at a pole.
@@ -115,6 +132,7 @@ fn tf_eval(g: &TransferFunction, s: Complex64) -> Complex64 {
 #[derive(Debug, Clone)]
 pub struct Model {
     kind: Kind,
+    domain: TimeDomain,
 }
 
 #[derive(Debug, Clone)]
@@ -143,7 +161,33 @@ impl Model {
         }
     }
 
-    /// The transfer matrix at a complex `s` (outputs × inputs).
+    /// The time domain of the model.
+    pub fn domain(&self) -> TimeDomain {
+        self.domain
+    }
+
+    /// The transfer matrix at the frequency `ω` (rad/s): `G(jω)`, in discrete time
+    /// `G(e^{jωTs})`.
+    pub fn response(&self, w: f64) -> DMatrix<Complex64> {
+        self.eval(crate::ss::frequency_point(self.domain, w))
+    }
+
+    /// True when a pole (hidden modes included) is not stable: `Re p ≥ 0`, in discrete time
+    /// `|p| ≥ 1 − 10⁻¹²` (a pole on the unit circle computed with rounding, see
+    /// [`ON_UNIT_CIRCLE`]).
+    ///
+    /// # Errors
+    /// As [`poles`](Self::poles).
+    pub fn has_unstable_pole(&self) -> Result<bool> {
+        let poles = self.poles()?;
+        Ok(match self.domain {
+            TimeDomain::Continuous => poles.iter().any(|p| p.re >= 0.0),
+            TimeDomain::Discrete { .. } => poles.iter().any(|p| p.norm() >= 1.0 - ON_UNIT_CIRCLE),
+        })
+    }
+
+    /// The transfer matrix at a complex `s` (outputs × inputs) — in discrete time at a complex
+    /// `z`.
     pub fn eval(&self, s: Complex64) -> DMatrix<Complex64> {
         match &self.kind {
             Kind::Tf(g) => DMatrix::from_element(1, 1, tf_eval(g, s)),
@@ -194,6 +238,15 @@ impl Model {
     /// [`StateSpace::transfer_function`] and [`DelayedSystem::pade`] for the channel's
     /// (delay-free) transfer function.
     pub fn channel(&self, output: usize, input: usize) -> Result<Channel> {
+        let own = self.own_channel(output, input)?;
+        match self.domain {
+            TimeDomain::Continuous => Ok(own),
+            TimeDomain::Discrete { ts } => Channel::sampled(own, ts),
+        }
+    }
+
+    /// Channel `(output, input)` in the model's own variable (`s` or `z`).
+    fn own_channel(&self, output: usize, input: usize) -> Result<Channel> {
         crate::error::check_index("output", output, self.n_outputs())?;
         crate::error::check_index("input", input, self.n_inputs())?;
         let kind = match &self.kind {
@@ -258,12 +311,107 @@ enum ChannelKind {
         input: usize,
         delay_free: TransferFunction,
     },
+    Sampled(Box<Sampled>),
+}
+
+/// A discrete-time channel seen through the Cayley map (see the [module docs](self)).
+#[derive(Debug, Clone)]
+struct Sampled {
+    ts: f64,
+    /// The channel in `z` (a `Tf` or `Ss` channel).
+    own: Channel,
+    /// `G((1 + s)/(1 − s))`.
+    mapped: TransferFunction,
 }
 
 impl Channel {
-    /// `G(s)` at a complex `s` (infinite at a pole).
+    /// A discrete channel (`own`, in `z`, sample time `ts`) seen through the Cayley map.
+    fn sampled(own: Channel, ts: f64) -> Result<Channel> {
+        let g = own.rational().ok_or_else(|| Error::Invalid {
+            what: "a discrete-time channel must be rational".into(),
+        })?;
+        let mapped = cayley::map_tf(g)?;
+        Ok(Channel {
+            kind: ChannelKind::Sampled(Box::new(Sampled { ts, own, mapped })),
+        })
+    }
+
+    /// The sample time of a discrete channel; `None` in continuous time.
+    pub fn sample_time(&self) -> Option<f64> {
+        match &self.kind {
+            ChannelKind::Sampled(d) => Some(d.ts),
+            _ => None,
+        }
+    }
+
+    /// The frequency `ω` (rad/s) of the point `jx` where [`at`](Self::at) evaluates: `x`
+    /// itself in continuous time, `2 atan(x)/Ts` in discrete time (`π/Ts` for `x = ∞`).
+    pub fn frequency(&self, x: f64) -> f64 {
+        match &self.kind {
+            ChannelKind::Sampled(d) => cayley::to_frequency(x, d.ts),
+            _ => x,
+        }
+    }
+
+    /// The point `x` of [`at`](Self::at) for the frequency `0 ≤ ω` (≤ `π/Ts` in discrete
+    /// time): the inverse of [`frequency`](Self::frequency).
+    pub fn working(&self, w: f64) -> f64 {
+        match &self.kind {
+            ChannelKind::Sampled(d) => cayley::to_nu(w, d.ts),
+            _ => w,
+        }
+    }
+
+    /// The response at the frequency `ω` (rad/s): `G(jω)`, in discrete time `G(e^{jωTs})`
+    /// (for any ω, also beyond the Nyquist frequency).
+    pub fn response(&self, w: f64) -> Complex64 {
+        match &self.kind {
+            ChannelKind::Sampled(d) => d.own.eval(Complex64::from_polar(1.0, w * d.ts)),
+            _ => self.at(w),
+        }
+    }
+
+    /// The rational channel in the model's own variable (`z` in discrete time, where
+    /// [`rational`](Self::rational) is the mapped one); `None` with delays.
+    pub fn own_rational(&self) -> Option<&TransferFunction> {
+        match &self.kind {
+            ChannelKind::Sampled(d) => d.own.rational(),
+            _ => self.rational(),
+        }
+    }
+
+    /// True for a discrete channel with a pole at `z = −1` (infinite gain at `π/Ts`; the
+    /// mapped channel is improper).
+    pub fn pole_at_nyquist(&self) -> bool {
+        match &self.kind {
+            ChannelKind::Sampled(d) => d
+                .own
+                .rational()
+                .is_some_and(|g| cayley::pole_at_minus_one(g.den())),
+            _ => false,
+        }
+    }
+
+    /// A point `s` of the working plane where [`eval`](Self::eval) is evaluated, as a point of
+    /// the model's own plane (`z = (1 + s)/(1 − s)` in discrete time).
+    pub fn own_point(&self, s: Complex64) -> Complex64 {
+        match &self.kind {
+            ChannelKind::Sampled(_) => cayley::to_z(s),
+            _ => s,
+        }
+    }
+
+    /// `G(s)` at a complex `s` (infinite at a pole); for a discrete channel `G(z)` at
+    /// `z = (1 + s)/(1 − s)`.
     pub fn eval(&self, s: Complex64) -> Complex64 {
         match &self.kind {
+            ChannelKind::Sampled(d) => {
+                if s == Complex64::new(0.0, 0.0) && d.mapped.den().zeros_at_origin() > 0 {
+                    // a pole at z = 1 (to rounding of the coefficients: see map_tf)
+                    return Complex64::new(f64::INFINITY, 0.0);
+                }
+                d.own.eval(cayley::to_z(s))
+            }
             ChannelKind::Tf(g) => tf_eval(g, s),
             ChannelKind::Ss { hess, .. } => hess.eval(s)[(0, 0)],
             ChannelKind::Delayed {
@@ -283,6 +431,7 @@ impl Channel {
             ChannelKind::Tf(g) => Some(g),
             ChannelKind::Ss { tf, .. } => Some(tf),
             ChannelKind::Delayed { .. } => None,
+            ChannelKind::Sampled(d) => Some(&d.mapped),
         }
     }
 
@@ -293,6 +442,7 @@ impl Channel {
             ChannelKind::Tf(g) => g,
             ChannelKind::Ss { tf, .. } => tf,
             ChannelKind::Delayed { delay_free, .. } => delay_free,
+            ChannelKind::Sampled(d) => &d.mapped,
         }
     }
 
@@ -307,14 +457,40 @@ impl Channel {
     /// The poles of the open loop the Nyquist criterion counts: the denominator's roots of a
     /// transfer function, the eigenvalues of A of a state-space model (hidden modes included:
     /// the criterion then counts them on both sides), the core's eigenvalues of a delay model
-    /// whose delays sit in no loop of their own.
+    /// whose delays sit in no loop of their own; of a discrete channel, its poles in `z` mapped
+    /// to the working plane by `s = (z − 1)/(z + 1)`.
     ///
     /// # Errors
     /// As [`TransferFunction::poles`] and [`StateSpace::poles`]; [`Error::Invalid`] for a delay
     /// model whose delays sit in a loop of the model itself (`det(I − P22 Δ)` is not 1: its
-    /// poles are the roots of a quasi-polynomial, infinitely many).
+    /// poles are the roots of a quasi-polynomial, infinitely many), and for a discrete channel
+    /// with a pole at `z = −1`.
     pub fn open_loop_poles(&self) -> Result<Vec<Complex64>> {
         match &self.kind {
+            ChannelKind::Sampled(d) => {
+                // the discrete poles mapped by s = (z − 1)/(z + 1): outside the unit circle is
+                // the right half-plane
+                if self.pole_at_nyquist() {
+                    return Err(Error::Invalid {
+                        what: "the open loop has a pole at z = −1 (infinite gain at the Nyquist                                frequency π/Ts): its Nyquist curve does not close"
+                            .into(),
+                    });
+                }
+                // the poles at z = 1 to rounding are integrators at s = 0 exactly (as many
+                // as the mapped denominator has, see cayley::map_tf): the nearest ones
+                let mut s: Vec<Complex64> = d
+                    .own
+                    .open_loop_poles()?
+                    .into_iter()
+                    .map(cayley::to_s)
+                    .collect();
+                s.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+                let k = d.mapped.den().zeros_at_origin();
+                for p in s.iter_mut().take(k) {
+                    *p = Complex64::new(0.0, 0.0);
+                }
+                Ok(s)
+            }
             ChannelKind::Tf(g) => g.poles(),
             ChannelKind::Ss { ss, .. } => ss.poles(),
             ChannelKind::Delayed { sys, .. } => {
@@ -333,6 +509,12 @@ impl Channel {
         }
     }
 }
+
+/// A discrete pole with `|p| ≥ 1 − 10⁻¹²` is on (or outside) the unit circle: a pole on the
+/// circle (`z = ±1`, a sampled oscillator) comes out of the eigenvalue routine within rounding
+/// of it, `~1e-16`, on either side; a pole that close inside could not be told from one on the
+/// circle by any evaluation.
+pub(crate) const ON_UNIT_CIRCLE: f64 = 1e-12;
 
 /// Relative tolerance of `|det(I − P22(s) Δ(s)) − 1|` below which the delays of a delay model
 /// sit in no loop of their own: the determinant is then exactly 1 (`P22 Δ` nilpotent), and its

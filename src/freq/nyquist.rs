@@ -49,18 +49,21 @@ const ARC_POINTS: usize = 48;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Nyquist {
     /// Points `s` of the upper half of the contour, in order: from `s = 0` (or the origin's
-    /// indentation) up the imaginary axis, around the indented poles.
+    /// indentation) up the imaginary axis, around the indented poles. For a discrete loop,
+    /// points `z` of the upper half of the unit circle from `z = 1` to `z = −1`, indented
+    /// outwards around poles on the circle.
     pub contour: Vec<Complex64>,
     /// `L(s)` at each point of `contour` (the lower half is its complex conjugate).
     pub response: Vec<Complex64>,
     /// Clockwise encirclements `N` of −1 by the whole curve (negative: counter-clockwise).
     pub encirclements: i64,
     /// Open-loop poles in the open right half-plane, `P` (poles on the axis are indented
-    /// around and not counted).
+    /// around and not counted); for a discrete loop, outside the unit circle.
     pub open_loop_unstable: usize,
     /// Closed-loop poles in the right half-plane by the criterion, `Z = N + P`.
     pub closed_loop_unstable: usize,
-    /// The poles on the imaginary axis (with `Im ≥ 0`) the contour is indented around.
+    /// The poles on the imaginary axis (with `Im ≥ 0`) the contour is indented around; for a
+    /// discrete loop the poles on the unit circle (`Im z ≥ 0`).
     pub indented: Vec<Complex64>,
 }
 
@@ -111,6 +114,13 @@ impl Nyquist {
 /// # Ok::<(), dynsys::Error>(())
 /// ```
 ///
+/// **Discrete time.** The contour is the unit circle `z = e^{jωTs}`, `0 ≤ ω ≤ π/Ts` (the
+/// lower half by symmetry), closing around the outside of the circle, indented outwards around
+/// poles on the circle (an integrator `z = 1` counts as stable, as in continuous time); `P`
+/// counts the poles outside the circle, `Z` the closed-loop poles there. The count is made on
+/// the Cayley image `G((1 + s)/(1 − s))` (the same curve, see [`freq`](super)). A loop with a
+/// pole at `z = −1` (infinite at `π/Ts`) is an error.
+///
 /// # Errors
 /// [`Error::DimensionMismatch`] for a model that is not SISO; [`Error::Invalid`] for an
 /// improper loop or a delayed one whose response does not settle as `ω → ∞` (the contour does
@@ -134,7 +144,7 @@ pub(crate) fn nyquist_of(ch: &Channel) -> Result<Nyquist> {
         });
     };
     if (l_inf + 1.0).norm() <= THROUGH_MINUS_ONE {
-        return Err(through_minus_one(f64::INFINITY));
+        return Err(through_minus_one(ch.frequency(f64::INFINITY)));
     }
     let on_axis = |p: &Complex64| p.re.abs() <= ON_AXIS * p.norm();
     let open_loop_unstable = poles.iter().filter(|p| p.re > 0.0 && !on_axis(p)).count();
@@ -223,13 +233,14 @@ pub(crate) fn nyquist_of(ch: &Channel) -> Result<Nyquist> {
             residual: z as f64,
         });
     }
+    // a discrete loop's contour and poles as points of the z-plane
     Ok(Nyquist {
-        contour: curve.contour,
+        contour: curve.contour.iter().map(|s| ch.own_point(*s)).collect(),
         response: curve.response,
         encirclements,
         open_loop_unstable,
         closed_loop_unstable: z as usize,
-        indented,
+        indented: indented.iter().map(|s| ch.own_point(*s)).collect(),
     })
 }
 
@@ -316,7 +327,7 @@ impl<'a> Curve<'a> {
             });
         }
         if (v1 + 1.0).norm() <= THROUGH_MINUS_ONE * (1.0 + v1.norm()) {
-            return Err(through_minus_one(path(t1).im));
+            return Err(through_minus_one(self.ch.frequency(path(t1).im)));
         }
         let step = turn(v0 + 1.0, v1 + 1.0);
         let dlog = (v1.norm() / v0.norm()).ln().abs();

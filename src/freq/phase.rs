@@ -11,6 +11,9 @@
 //!   have turned the phase by under 1 mrad (where the delay-free channel's factor phase gives
 //!   the branch) up through the grid, each step bisected until the principal argument moves by
 //!   at most 45° — continuation, as fine as the response needs between two grid points.
+//! * A discrete channel: up to the Nyquist frequency `π/Ts` the factor phase of its Cayley
+//!   image `G((1 + s)/(1 − s))` at `ν = tan(ωTs/2)` (the same continuous phase, from the
+//!   factors); beyond `π/Ts`, where the response repeats, by continuation from `π/Ts`.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -156,6 +159,9 @@ fn branch_of(v: Complex64, near: f64) -> f64 {
 /// often over the grid that following it needs more than 200 000 evaluations.
 pub(crate) fn continuous_phase(ch: &Channel, w: &[f64], values: &[Complex64]) -> Result<Vec<f64>> {
     let factors = FactorPhase::of(ch.delay_free())?;
+    if let Some(ts) = ch.sample_time() {
+        return Ok(sampled_phase(ch, &factors, ts, w, values));
+    }
     if ch.rational().is_some() {
         return Ok(w
             .iter()
@@ -197,6 +203,35 @@ pub(crate) fn continuous_phase(ch: &Channel, w: &[f64], values: &[Complex64]) ->
         prev = (wk, v);
     }
     Ok(out)
+}
+
+/// The continuous phase of a discrete channel (see the [module docs](self)).
+fn sampled_phase(
+    ch: &Channel,
+    factors: &FactorPhase,
+    ts: f64,
+    w: &[f64],
+    values: &[Complex64],
+) -> Vec<f64> {
+    let nyquist = PI / ts;
+    let f = |x: f64| ch.response(x);
+    let mut out = Vec::with_capacity(w.len());
+    let mut prev: Option<((f64, Complex64), f64)> = None;
+    let mut budget = MAX_FOLLOW_EVALUATIONS;
+    for (&wk, &v) in w.iter().zip(values) {
+        let phase = if wk <= nyquist {
+            branch_of(v, factors.at(ch.working(wk)))
+        } else {
+            let (a, phase_a) = prev.unwrap_or_else(|| {
+                let top = (nyquist, f(nyquist));
+                (top, branch_of(top.1, factors.at(ch.working(nyquist))))
+            });
+            follow(&f, a, phase_a, (wk, v), 0.0, (0, &mut budget))
+        };
+        out.push(phase);
+        prev = Some(((wk, v), phase));
+    }
+    out
 }
 
 /// The continuous phase at `b` from the phase `phase_a` at `a`, bisecting the step (in log ω

@@ -52,13 +52,15 @@ pub struct BreakPoint {
     pub gain: f64,
 }
 
-/// A crossing of the imaginary axis by a branch: a critical gain.
+/// A crossing of the imaginary axis by a branch (in discrete time: of the unit circle, at
+/// `z = e^{jωTs}`): a critical gain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AxisCrossing {
     /// The gain K at the crossing.
     pub gain: f64,
-    /// The crossing point `jω` (rad/s; 0 for a real root through the origin).
+    /// The crossing point `jω` (rad/s; 0 for a real root through the origin); in discrete time
+    /// the point `e^{jωTs}` (0 at `z = 1`, `π/Ts` at `z = −1`).
     pub w: f64,
 }
 
@@ -111,7 +113,8 @@ pub struct LocusGain {
 /// The loop's transfer function for the locus (rational, proper).
 fn loop_tf<M: FrequencyDomain + ?Sized>(l: &M, what: &str) -> Result<TransferFunction> {
     let ch = l.freq_model()?.siso(what)?;
-    let Some(g) = ch.rational() else {
+    // in the loop's own variable: s, or z in discrete time
+    let Some(g) = ch.own_rational() else {
         return Err(Error::Invalid {
             what: format!(
                 "{what} needs a rational loop (delays give infinitely many branches); take its \
@@ -182,6 +185,10 @@ fn char_roots(g: &TransferFunction, k: f64) -> Result<Vec<Complex64>> {
 /// * **imaginary-axis crossings**: the gains `K = 1/|L(jω)|` at the phase crossovers of `L`
 ///   (`L(jω)` real and negative, `ω = 0` included): the critical gains, and the ranges of `K`
 ///   between them where the closed loop is stable;
+/// * **discrete time**: the same in the z-plane (`D(z) + K N(z) = 0`, MATLAB's `rlocus` of a
+///   discrete model), the critical gains where a branch crosses the unit circle — the gain
+///   margins at the loop's phase crossovers on `0 ≤ ω ≤ π/Ts`, `z = −1` included — and the
+///   stable ranges those with every root inside the circle;
 /// * the gain that places a pole at a chosen point (`K = −D(s)/N(s)`, the magnitude condition)
 ///   and how far the point is from the locus (the angle condition).
 ///
@@ -401,7 +408,8 @@ fn axis_crossings<M: FrequencyDomain + ?Sized>(l: &M) -> Result<Vec<AxisCrossing
     Ok(out)
 }
 
-/// The ranges of K where every root of `D + K N` has a negative real part, from a test inside
+/// The ranges of K where every root of `D + K N` has a negative real part (in discrete time:
+/// is inside the unit circle), from a test inside
 /// each interval between critical gains (merged where neighbours are both stable).
 fn stable_ranges(g: &TransferFunction, crossings: &[AxisCrossing]) -> Result<Vec<(f64, f64)>> {
     let mut edges = vec![0.0];
@@ -417,7 +425,12 @@ fn stable_ranges(g: &TransferFunction, crossings: &[AxisCrossing]) -> Result<Vec
             (true, false) => 2.0 * a,
             (false, false) => 1.0,
         };
-        let stable = char_roots(g, mid)?.iter().all(|r| r.re < 0.0);
+        let roots = char_roots(g, mid)?;
+        let stable = if g.is_discrete() {
+            roots.iter().all(|r| r.norm() < 1.0)
+        } else {
+            roots.iter().all(|r| r.re < 0.0)
+        };
         if stable {
             match out.last_mut() {
                 Some(last) if last.1 == a => last.1 = b,

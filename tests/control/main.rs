@@ -32,6 +32,7 @@ mod structure_riccati;
 mod freq_bad_input;
 mod freq_bode;
 mod freq_data;
+mod freq_discrete;
 mod freq_margins;
 mod freq_norms;
 mod freq_nyquist;

@@ -622,6 +622,303 @@ def sensitivity_data():
     return out
 
 
+# ------------------------------------------------------------------------- discrete time
+# Discrete-time models, analysed on the unit circle z = e^{j w Ts}, 0 <= w <= pi/Ts.
+# "pc": python-control 0.10.2 (stability_margins by its z-polynomial method, which keeps only
+# 0 <= w Ts < pi; frequency_response; linfnorm (slycot ab13dd); norm(sys, 2); bandwidth;
+# nyquist_response; feedback poles).  "exact": 60-digit mpmath directly in theta = w Ts on the
+# circle (no bilinear map): sign changes of |L|^2 - 1 and Im L on a dense theta grid, each
+# polished by findroot; theta = pi (z = -1) is a phase crossover when L(-1) < 0; minima of
+# |1 + L| and peaks of |G| as roots of their theta-derivatives; H2 from the Stein equation
+# solved exactly (Kronecker form); breakaway points as roots of N D' - N' D.
+
+def strip(p):
+    p = [float(x) for x in np.atleast_1d(np.squeeze(p))]
+    while len(p) > 1 and p[0] == 0.0:
+        p = p[1:]
+    return p
+
+
+def sampled(num, den, ts, method="zoh"):
+    g = ct.sample_system(ct.tf(num, den), ts, method)
+    return strip(g.num[0][0]), strip(g.den[0][0])
+
+
+def zeval(coeffs, z):
+    acc = mp.mpc(0)
+    for a in coeffs:
+        acc = acc * z + mp.mpf(a)
+    return acc
+
+
+def zder(coeffs):
+    n = len(coeffs) - 1
+    return [coeffs[i] * (n - i) for i in range(n)] or [0.0]
+
+
+def theta_grid():
+    """Dense theta grid on (0, pi): geometric near 0, linear across, both dense."""
+    return np.unique(np.concatenate([np.geomspace(1e-7, 1e-2, 20001),
+                                     np.linspace(1e-2, np.pi, 200001)]))
+
+
+def mp_bisect(f, a, b):
+    """The root of f in the bracket [a, b] by bisection to 1e-45 relative (60 digits)."""
+    fa = f(a)
+    for _ in range(400):
+        m = (a + b) / 2
+        if b - a <= mp.mpf(10) ** -45 * max(1, abs(m)):
+            break
+        fm = f(m)
+        if fm == 0:
+            return m
+        if (fm > 0) == (fa > 0):
+            a, fa = m, fm
+        else:
+            b = m
+    return (a + b) / 2
+
+
+def exact_discrete_margins(num, den, ts):
+    dn, dd = zder(num), zder(den)
+    z_of = lambda th: mp.expjpi(th / mp.pi) if False else mp.exp(mp.mpc(0, th))
+    L = lambda th: zeval(num, z_of(th)) / zeval(den, z_of(th))
+    th = theta_grid()
+    zs = np.exp(1j * th)
+    with np.errstate(all="ignore"):
+        lv = np.polyval(num, zs) / np.polyval(den, zs)
+    f_mag = np.abs(lv) ** 2 - 1
+    f_im = lv.imag
+    ok = np.isfinite(lv) & (np.abs(lv) < 1e12)
+
+    def brackets(f):
+        out = []
+        for k in range(len(th) - 1):
+            if ok[k] and ok[k + 1] and np.sign(f[k]) != np.sign(f[k + 1]) and f[k] != 0:
+                out.append((mp.mpf(th[k]), mp.mpf(th[k + 1])))
+        return out
+
+    wgc, pm, dm = [], [], []
+    for a, b in brackets(f_mag):
+        t = mp_bisect(lambda x: abs(L(x)) ** 2 - 1, a, b)
+        p = (mp.degrees(mp.arg(L(t))) % 360) - 180
+        wgc.append(t / ts)
+        pm.append(p)
+        dm.append(mp.radians(p % 360) / (t / ts))
+    wpc, gm = [], []
+    cands = []
+    # a pole at z = 1 to rounding of the sampled coefficients (an integrator): L(1) infinite
+    at_one = abs(zeval(den, 1)) <= mp.mpf(1e-13) * sum(abs(mp.mpf(x)) for x in den)
+    l1 = None if at_one else zeval(num, 1) / zeval(den, 1)
+    if l1 is not None:
+        cands.append(mp.mpf(0))
+    for a, b in brackets(f_im):
+        cands.append(mp_bisect(lambda x: mp.im(L(x)), a, b))
+    if zeval(den, -1) != 0:
+        cands.append(mp.pi)
+    for t in cands:
+        v = L(t)
+        if mp.re(v) <= 0:
+            wpc.append(t / ts)
+            gm.append(mp.inf if v == 0 else 1 / abs(v))
+    # distance to -1: d/dtheta |1 + L|^2 = 2 Re(conj(1 + L) L'(z) j z)
+    def slope(t):
+        z = z_of(t)
+        nv, dv = zeval(num, z), zeval(den, z)
+        lp = (zeval(dn, z) * dv - nv * zeval(dd, z)) / dv ** 2
+        return mp.re(mp.conj(1 + nv / dv) * lp * mp.mpc(0, 1) * z)
+    dist = np.abs(1 + lv)
+    sm_c = []
+    if l1 is not None:
+        sm_c.append((abs(1 + l1), mp.mpf(0)))
+    if zeval(den, -1) != 0:
+        sm_c.append((abs(1 + L(mp.pi)), mp.pi))
+    for k in range(1, len(th) - 1):
+        if ok[k - 1] and ok[k] and ok[k + 1] and dist[k] < dist[k - 1] and dist[k] <= dist[k + 1]:
+            t = mp_bisect(slope, mp.mpf(th[k - 1]), mp.mpf(th[k + 1]))
+            sm_c.append((abs(1 + L(t)), t))
+    sm, tms = min(sm_c, key=lambda x: x[0])
+    cl = np.polyadd(den, num)
+    return {"wgc": rl([float(w) for w in wgc]), "pm": rl([float(p) for p in pm]),
+            "dm": rl([float(x) for x in dm]), "wpc": rl([float(w) for w in wpc]),
+            "gm": rl([float(g) for g in gm]), "sm": r(float(sm)), "wms": r(float(tms / ts)),
+            "stable": bool(all(abs(z) < 1 for z in np.roots(cl)))}
+
+
+def exact_discrete_breakaway(num, den):
+    """Roots z of N D' - N' D with K = -D/N real and >= 0 (60 digits)."""
+    n = [mp.mpf(x) for x in num]
+    d = [mp.mpf(x) for x in den]
+    p = padd(pmul(n, pder(d)), pmul(pder(n), d), -1)
+    while len(p) > 1 and p[0] == 0:
+        p = p[1:]
+    out = []
+    if len(p) > 1:
+        for z in mp.polyroots(p, maxsteps=2000, extraprec=2000):
+            z = mp.mpc(z)
+            k = -zeval(den, z) / zeval(num, z)
+            if abs(mp.im(k)) <= mp.mpf(10) ** -30 * abs(k) and mp.re(k) >= 0:
+                out.append((float(mp.re(k)), c(complex(z))))
+    out.sort()
+    return [{"gain": r(k), "z": zz} for k, zz in out]
+
+
+def discrete_loops():
+    cases = []
+    fn, fd = sampled([FIN3_NUM[0] * 2.0], FIN3_DEN, 5e-4)
+    cases.append(("fin_servo_K2_zoh_0.5ms", fn, fd, 5e-4))
+    mn, md = sampled([2.0], [0.5, 1.0], 0.01)
+    ln_ = list(np.polymul([0.8, -0.78], mn))
+    ld_ = list(np.polymul([1.0, -1.0], md))
+    cases.append(("pi_motor_zoh_10ms", strip(ln_), strip(ld_), 0.01))
+    pn, pd = sampled([100.0], [1.0, 0.2, 100.0], 0.05)
+    # half the pair (|L(1)| = 0.5, not 1: a dc gain of exactly 1 would put a gain
+    # "crossover" at the rounding of the coefficients near w = 0)
+    cases.append(("half_light_pair_zoh_50ms", [0.5 * x for x in pn], pd, 0.05))
+    cases.append(("integrator_0.5_over_z_minus_1", [0.5], [1.0, -1.0], 0.1))
+    # 4 (s + 0.5) / (s (s + 1)(s + 2)) sampled by Tustin at 0.1 s (zeros at z = -1 to
+    # rounding)
+    tn, td = sampled([4.0, 2.0], [1.0, 3.0, 2.0, 0.0], 0.1, "tustin")
+    cases.append(("lead_lag_integrator_tustin_0.1", tn, td, 0.1))
+    out = []
+    for name, num, den, ts in cases:
+        sys = ct.tf(num, den, ts)
+        gm, pm, sm, wpc, wgc, wms = ct.stability_margins(sys, returnall=True)
+        summ = ct.stability_margins(sys)
+        nyq = ct.nyquist_response(sys, warn_encirclements=False, warn_nyquist=False)
+        p_out = sum(1 for z in np.roots(den) if abs(z) > 1 + 1e-12)
+        item = {"name": name, "ts": r(ts), "num": rl(num), "den": rl(den),
+                "pc": {"all": {"gm": rl(gm), "pm": rl(pm), "sm": rl(sm), "wpc": rl(wpc),
+                               "wgc": rl(wgc), "wms": rl(wms)},
+                       "summary": rl(summ),
+                       "nyquist_count": int(nyq.count),
+                       "open_loop_unstable": p_out,
+                       "closed_loop_poles": [c(z) for z in
+                                             ct.feedback(sys, 1).poles()]},
+                "exact": exact_discrete_margins(num, den, ts),
+                "breakaway": exact_discrete_breakaway(num, den)}
+        out.append(item)
+    return out
+
+
+def discrete_bode():
+    out = []
+    for name, num, den, ts in [
+            ("light_pair_zoh_50ms",) + sampled([100.0], [1.0, 0.2, 100.0], 0.05) + (0.05,),
+            ("integrator_0.5_over_z_minus_1", [0.5], [1.0, -1.0], 0.1),
+            ("two_delays_lag", [0.2], [1.0, -0.8, 0.0, 0.0], 0.02)]:
+        sys = ct.tf(num, den, ts)
+        nyq = np.pi / ts
+        w = np.concatenate([np.geomspace(1e-3 * nyq, 0.999 * nyq, 37), [nyq]])
+        resp = sys.frequency_response(w)
+        ex = [zeval(num, mp.exp(mp.mpc(0, mp.mpf(x) * mp.mpf(ts)))) /
+              zeval(den, mp.exp(mp.mpc(0, mp.mpf(x) * mp.mpf(ts)))) for x in w]
+        out.append({"name": name, "ts": r(ts), "num": rl(num), "den": rl(den), "w": rl(w),
+                    "pc_mag": rl(resp.magnitude), "pc_phase": rl(resp.phase),
+                    "exact": [c(complex(v)) for v in ex],
+                    "pc_grid": rl(ct.freqplot._default_frequency_range(sys))})
+    return out
+
+
+def mp_stein(a, b):
+    """P = A P A^T + B B^T exactly (Kronecker form, 60 digits)."""
+    n = a.shape[0]
+    A = mp.matrix(a.tolist())
+    Q = mp.matrix((b @ b.T).tolist())
+    K = mp.eye(n * n)
+    for i in range(n):
+        for j in range(n):
+            for k in range(n):
+                for l in range(n):
+                    K[i * n + j, k * n + l] -= A[i, k] * A[j, l]
+    q = mp.matrix([Q[i, j] for i in range(n) for j in range(n)])
+    x = mp.lu_solve(K, q)
+    return mp.matrix([[x[i * n + j] for j in range(n)] for i in range(n)])
+
+
+def exact_discrete_peak(a, b, cc, d, ts):
+    A, B, C, D = (mp.matrix(m.tolist()) for m in (a, b, cc, d))
+    n = a.shape[0]
+
+    def sig(t):
+        z = mp.exp(mp.mpc(0, t))
+        g = C * mp.inverse(z * mp.eye(n) - A) * B + D
+        return max(mp.svd_c(g, compute_uv=False))
+    th = np.linspace(0, np.pi, 4001)
+    vals = []
+    for t in th:
+        z = np.exp(1j * t)
+        g = cc @ np.linalg.solve(z * np.eye(n) - a, b) + d
+        vals.append(np.linalg.svd(g, compute_uv=False)[0])
+    k = int(np.argmax(vals))
+    if k == 0 or k == len(th) - 1:
+        t = mp.mpf(th[k])
+    else:
+        t = mp_bisect(lambda x: mp.diff(sig, x), mp.mpf(th[k - 1]), mp.mpf(th[k + 1]))
+    return sig(t), t / ts
+
+
+def discrete_norms():
+    out = []
+    systems = []
+    pn, pd = sampled([100.0], [1.0, 0.2, 100.0], 0.05)
+    systems.append(("light_pair_zoh_50ms", ct.ss(ct.tf(pn, pd, 0.05))))
+    mn, md = sampled([2.0], [0.5, 1.0], 0.01)
+    systems.append(("motor_zoh_10ms", ct.ss(ct.tf(mn, md, 0.01))))
+    systems.append(("lead_feedthrough", ct.ss(ct.tf([1.0, -0.5], [1.0, 0.3], 0.2))))
+    a = np.array([[0.5, 0.2, 0.0], [-0.3, 0.6, 0.1], [0.0, 0.1, -0.4]])
+    b = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    cc = np.array([[1.0, 0.0, 1.0], [0.0, 1.0, 0.0]])
+    d = np.array([[0.1, 0.0], [0.0, 0.2]])
+    systems.append(("mimo_3x2x2", ct.ss(a, b, cc, d, 0.1)))
+    for name, sys in systems:
+        a, b, cc, d = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+        ts = float(sys.dt)
+        gpeak, fpeak = ct.linfnorm(sys)
+        h2 = ct.norm(sys, 2)
+        P = mp_stein(a, b)
+        C = mp.matrix(cc.tolist())
+        Dm = mp.matrix(d.tolist())
+        h2x = mp.sqrt(sum((C * P * C.T)[i, i] for i in range(cc.shape[0])) +
+                      sum(Dm[i, j] ** 2 for i in range(d.shape[0]) for j in range(d.shape[1])))
+        pk, wk = exact_discrete_peak(a, b, cc, d, ts)
+        out.append({"name": name, "ts": r(ts), "a": [rl(x) for x in a], "b": [rl(x) for x in b],
+                    "c": [rl(x) for x in cc], "d": [rl(x) for x in d],
+                    "pc": {"hinf": r(gpeak), "fpeak": r(fpeak), "h2": r(h2)},
+                    "exact": {"hinf": r(float(pk)), "fpeak": r(float(wk)), "h2": r(float(h2x))}})
+    return out
+
+
+def discrete_bandwidth():
+    out = []
+    for name, num, den, ts in [
+            ("motor_zoh_10ms",) + sampled([2.0], [0.5, 1.0], 0.01) + (0.01,),
+            ("light_pair_zoh_50ms",) + sampled([100.0], [1.0, 0.2, 100.0], 0.05) + (0.05,)]:
+        sys = ct.tf(num, den, ts)
+        dc = mp.mpf(sum(num)) / mp.mpf(sum(den))
+        lvl = abs(dc) * mp.mpf(10) ** (mp.mpf(-3) / 20)
+        th = theta_grid()
+        zs = np.exp(1j * th)
+        g = np.abs(np.polyval(num, zs) / np.polyval(den, zs)) - float(lvl)
+        k = int(np.nonzero(g < 0)[0][0])
+        f = lambda t: abs(zeval(num, mp.exp(mp.mpc(0, t))) / zeval(den, mp.exp(mp.mpc(0, t)))) - lvl
+        t = mp_bisect(f, mp.mpf(th[k - 1]), mp.mpf(th[k]))
+        try:
+            pc = r(ct.bandwidth(sys))
+        except ValueError:
+            # python-control 0.10.2 brackets the crossing on its grid, which for a
+            # discrete model runs past pi/Ts, where the response repeats: no bracket
+            pc = "nan"
+        out.append({"name": name, "ts": r(ts), "num": rl(num), "den": rl(den),
+                    "pc": pc, "exact": r(float(t / ts))})
+    return out
+
+
+def discrete_data():
+    return {"loops": discrete_loops(), "bode": discrete_bode(), "norms": discrete_norms(),
+            "bandwidth": discrete_bandwidth()}
+
+
 def main():
     data = {
         "versions": {"python_control": ct.__version__, "numpy": np.__version__,
@@ -635,6 +932,7 @@ def main():
         "nyquist": nyquist_data(),
         "root_locus": root_locus_data(),
         "sensitivity": sensitivity_data(),
+        "discrete": discrete_data(),
     }
     with open(OUT, "w") as f:
         json.dump(data, f, indent=1)
@@ -651,6 +949,10 @@ def main():
     for m in data["delayed_margins"]:
         e, p = m["exact"], m["pc_frd"]
         print(f"{m['name']:24s} FRD pm {p['pm']} vs exact {e['pm']}")
+    for m in data["discrete"]["loops"]:
+        pc, ex = m["pc"]["all"], m["exact"]
+        print(f"{m['name']:32s} pc wpc {pc['wpc']} exact {ex['wpc']}; pc wgc {pc['wgc']} "
+              f"exact {ex['wgc']}")
     print("wrote", OUT)
 
 
