@@ -63,8 +63,14 @@ fn loop_tf(case: &Value) -> TransferFunction {
         .expect("a valid discrete case")
 }
 
+/// `|a − b| / |b|` (the larger of it and `worst`).
+fn worse(worst: f64, a: f64, b: f64) -> f64 {
+    worst.max(((a - b) / b).abs())
+}
+
 #[test]
 fn every_discrete_crossover_matches_the_exact_roots() {
+    let mut worst = [0.0f64; 3]; // frequencies, margins, stability margin
     for case in discrete("loops") {
         let name = case["name"].as_str().unwrap_or("?");
         let ex = &case["exact"];
@@ -75,6 +81,12 @@ fn every_discrete_crossover_matches_the_exact_roots() {
             assert_close(g.w, wgc[k], MARGIN, &format!("{name} wgc[{k}]"));
             assert_close(g.phase_margin, pm[k], MARGIN, &format!("{name} pm[{k}]"));
             assert_close(g.delay_margin, dm[k], MARGIN, &format!("{name} dm[{k}]"));
+            worst[0] = worse(worst[0], g.w, wgc[k]);
+            worst[1] = worse(
+                worse(worst[1], g.phase_margin, pm[k]),
+                g.delay_margin,
+                dm[k],
+            );
         }
         let keep = |gm: f64| gm < NOISE_GAIN_MARGIN;
         let exact_pc: Vec<(f64, f64)> = fs(&ex["wpc"])
@@ -96,6 +108,8 @@ fn every_discrete_crossover_matches_the_exact_roots() {
         for (k, (c, (w, gm))) in ours.iter().zip(&exact_pc).enumerate() {
             assert_close(c.w, *w, MARGIN, &format!("{name} wpc[{k}]"));
             assert_close(c.gain_margin, *gm, MARGIN, &format!("{name} gm[{k}]"));
+            worst[0] = worse(worst[0], c.w, *w);
+            worst[1] = worse(worst[1], c.gain_margin, *gm);
         }
         assert_close(
             m.stability_margin,
@@ -103,6 +117,7 @@ fn every_discrete_crossover_matches_the_exact_roots() {
             MARGIN,
             &format!("{name} sm"),
         );
+        worst[2] = worse(worst[2], m.stability_margin, f(&ex["sm"]));
         assert_close(
             m.stability_margin_frequency,
             f(&ex["wms"]),
@@ -123,6 +138,11 @@ fn every_discrete_crossover_matches_the_exact_roots() {
                 .all(|c| c.w >= 0.0 && c.w <= nyquist)
         );
     }
+    eprintln!(
+        "discrete margins vs exact: worst relative error of crossover frequencies {:.1e}, of \
+         gain, phase and delay margins {:.1e}, of the stability margin {:.1e}",
+        worst[0], worst[1], worst[2]
+    );
 }
 
 #[test]
@@ -323,7 +343,7 @@ fn discrete_grids_end_at_the_nyquist_frequency() {
 
 #[test]
 fn discrete_norms_match_the_exact_values() {
-    let mut worst: (f64, f64) = (0.0, 0.0);
+    let mut worst: (f64, f64, f64) = (0.0, 0.0, 0.0);
     for case in discrete("norms") {
         let name = case["name"].as_str().unwrap_or("?");
         let g = dynsys::StateSpace::new_discrete(
@@ -356,10 +376,13 @@ fn discrete_norms_match_the_exact_values() {
             .0
             .max(((p.value - f(&ex["hinf"])) / f(&ex["hinf"])).abs());
         worst.1 = worst.1.max(((h2 - f(&ex["h2"])) / f(&ex["h2"])).abs());
+        if fw != 0.0 {
+            worst.2 = worst.2.max(((p.frequency - fw) / fw).abs());
+        }
     }
     eprintln!(
-        "discrete norms: worst relative error H∞ {:.1e}, H2 {:.1e}",
-        worst.0, worst.1
+        "discrete norms: worst relative error H∞ {:.1e} (its frequency {:.1e}), H2 {:.1e}",
+        worst.0, worst.2, worst.1
     );
 }
 
