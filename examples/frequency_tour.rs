@@ -3,8 +3,8 @@
 //! 1. the fin servo's root locus in the preamplifier gain K (Example 4-11-1): the reduced loop
 //!    (4-S-2) is critically damped at K = 7.248 (its branches meet, (4-S-4) with ζ = 1); the
 //!    third-order loop (4-306) crosses the imaginary axis at the Routh gain K = 273.6;
-//! 2. Bode and Nyquist of the fin servo's loop at K = 100 with its margins, and the Nyquist
-//!    count of −1 at K = 400 (unstable);
+//! 2. Bode and Nyquist of the fin servo's loop at K = 100 with its margins, the margins of the
+//!    same loop sampled by a zero-order hold, and the Nyquist count of −1 at K = 400 (unstable);
 //! 3. a PI speed loop around the chapter's dc motor with 20 ms of transport delay: the margins
 //!    with the exact delay against Padé approximations of growing order;
 //! 4. a summary figure of the four pictures.
@@ -75,6 +75,22 @@ fn main() -> Result<(), Failure> {
         "  at K = 400: N = {}, Z = {} closed-loop poles in the right half-plane",
         unstable.encirclements, unstable.closed_loop_unstable
     );
+    // the same loop behind a zero-order hold: the margins shrink as the sample time grows
+    for ts in [1e-4, 1e-3, 2e-3] {
+        let md = stability_margins(&l.c2d(ts, C2d::Zoh)?)?;
+        println!(
+            "  sampled (ZOH, Ts = {:.1} ms): GM = {:.3} at {:.1} rad/s, PM = {:.2}° at {:.1} \
+             rad/s, DM = {:.3} ms ({:.2} samples), stable: {}",
+            ts * 1e3,
+            md.gain_margin,
+            md.phase_crossover,
+            md.phase_margin,
+            md.gain_crossover,
+            md.delay_margin * 1e3,
+            md.delay_margin / ts,
+            md.stable == Some(true)
+        );
+    }
     let s = sensitivity(&l, &TransferFunction::gain(1.0))?;
     let ms = dynsys::freq::peak_gain(&s)?;
     println!(

@@ -94,7 +94,8 @@ pub struct Peak {
 ///
 /// # Errors
 /// [`Error::NotConverged`] if an eigenvalue computation fails; [`Error::NonFinite`] for a
-/// transfer function with non-finite coefficients.
+/// transfer function with non-finite coefficients; [`Error::Improper`] for an improper
+/// discrete transfer function (not causal: no realisation).
 pub fn peak_gain<M: FrequencyDomain + ?Sized>(sys: &M) -> Result<Peak> {
     let model = sys.freq_model()?;
     if let Some(ts) = model.domain().sample_time() {

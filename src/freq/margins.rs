@@ -93,6 +93,14 @@ pub struct Margins {
 /// * **stable**: the closed loop's poles (rational loops: roots of `D + N`, eigenvalues of the
 ///   closed-loop realisation) or the Nyquist count (delays), as MATLAB's `Stable` field.
 ///
+/// **Discrete loops** (`L(z)`, sample time `Ts`): the same on `L(e^{jωTs})`, `0 ≤ ω ≤ π/Ts`,
+/// the roots found on the Cayley image (see [`freq`](super)) and reported in rad/s. `ω = π/Ts`
+/// is a phase crossover when `L(−1) < 0` (python-control keeps `ωTs < π` only and misses it;
+/// MATLAB counts it); the stability margin's end is `π/Ts` instead of `∞`; the delay margin is
+/// in seconds, `PM/ω` — the delay `k Ts` of `z^{−k}` that equals it puts −1 on the curve
+/// (MATLAB's `allmargin` reports `PM/(ω Ts)` sample periods; python-control reports none);
+/// stable means every root of `D(z) + N(z)` inside the unit circle.
+///
 /// ```
 /// use dynsys::prelude::*;
 /// use dynsys::freq::stability_margins;
