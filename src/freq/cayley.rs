@@ -133,7 +133,7 @@ fn divide_by_z_minus_one(p: &Poly) -> Poly {
     let mut q = Vec::with_capacity(c.len() - 1);
     let mut acc = 0.0;
     for &ck in &c[..c.len() - 1] {
-        acc = acc + ck;
+        acc += ck;
         q.push(acc);
     }
     Poly::from_vec_unchecked(q)
