@@ -17,12 +17,18 @@
 //! Sylvester equation); the unstable part is kept and the stable part reduced, as
 //! python-control's `balred` (SLICOT `AB09MD`) does.
 //!
+//! **Discrete time.** For a discrete-time model the Gramians are those of the Stein equations
+//! ([`dlyapchol`]), residualisation keeps the steady state of the dropped states
+//! (`x₂ = A₂₁ x₁ + A₂₂ x₂ + B₂ u`), and the bound below holds as well (Al-Saggaf, Franklin,
+//! IEEE TAC 32, 1987). The unstable/stable split is of continuous-time models only: [`balred`] of
+//! a discrete model with a pole on or outside the unit circle is an error.
+//!
 //! **A-priori bound.** Balanced truncation and residualisation to order r both satisfy
 //! `‖G − G_r‖∞ ≤ 2 Σ_{i>r} σᵢ` ([`ReducedModel::error_bound`]).
 
 use nalgebra::DMatrix;
 
-use super::lyapunov::{lyapchol, sylvester};
+use super::lyapunov::{dlyapchol, lyapchol, sylvester};
 use crate::error::{Error, Result};
 use crate::linalg::eigen::eigenvalues;
 use crate::linalg::orthogonal::{left_singular, svd};
@@ -73,7 +79,7 @@ pub struct ReducedModel {
 /// the singular values of `Ro Rcᵀ`, the Gramians' Cholesky factors from Hammarling's method.
 ///
 /// # Errors
-/// [`Error::Unstable`] naming a pole with `Re p ≥ 0`; [`Error::NotConverged`] if a Schur or SVD
+/// [`Error::Unstable`] naming a pole with `Re p ≥ 0` (`|p| ≥ 1` in discrete time); [`Error::NotConverged`] if a Schur or SVD
 /// iteration fails.
 ///
 /// ```
@@ -225,8 +231,13 @@ impl SquareRoot {
 /// Cholesky factors of the Gramians, the SVD of `Ro Rcᵀ`, and the Hankel singular values.
 fn square_root(sys: &StateSpace) -> Result<(SquareRoot, Vec<f64>)> {
     let n = sys.n_states();
-    let rc = lyapchol(sys.a(), sys.b())?;
-    let ro = lyapchol(&sys.a().transpose(), &sys.c().transpose())?;
+    let factor = if sys.is_discrete() {
+        dlyapchol
+    } else {
+        lyapchol
+    };
+    let rc = factor(sys.a(), sys.b())?;
+    let ro = factor(&sys.a().transpose(), &sys.c().transpose())?;
     if n == 0 {
         let empty = DMatrix::zeros(0, 0);
         let sr = SquareRoot {
@@ -255,14 +266,20 @@ fn minimal_order(hsv: &[f64]) -> usize {
     hsv.iter().filter(|&&s| s > tol && s > 0.0).count()
 }
 
-/// `(T⁻¹ A T, T⁻¹ B, C T, D)` for a (possibly rectangular, truncating) pair.
+/// `(T⁻¹ A T, T⁻¹ B, C T, D)` for a (possibly rectangular, truncating) pair, in the model's
+/// time domain.
 fn transform(sys: &StateSpace, t: &DMatrix<f64>, ti: &DMatrix<f64>) -> Result<StateSpace> {
-    StateSpace::new(ti * sys.a() * t, ti * sys.b(), sys.c() * t, sys.d().clone())
+    Ok(
+        StateSpace::new(ti * sys.a() * t, ti * sys.b(), sys.c() * t, sys.d().clone())?
+            .in_domain(sys.domain()),
+    )
 }
 
 /// Singular perturbation of a (balanced) model: keep the first r states, set the derivatives
 /// of the rest to zero: `A_r = A₁₁ − A₁₂ A₂₂⁻¹ A₂₁`, `B_r = B₁ − A₁₂ A₂₂⁻¹ B₂`,
-/// `C_r = C₁ − C₂ A₂₂⁻¹ A₂₁`, `D_r = D − C₂ A₂₂⁻¹ B₂`.
+/// `C_r = C₁ − C₂ A₂₂⁻¹ A₂₁`, `D_r = D − C₂ A₂₂⁻¹ B₂`. In discrete time the dropped states
+/// are held at their steady state `x₂ = A₂₁ x₁ + A₂₂ x₂ + B₂ u`: the same formulas with
+/// `A₂₂ − I` in place of `A₂₂`.
 fn residualise(sys: &StateSpace, r: usize) -> Result<StateSpace> {
     let n = sys.n_states();
     if r == n {
@@ -273,7 +290,12 @@ fn residualise(sys: &StateSpace, r: usize) -> Result<StateSpace> {
     let a11 = a.view((0, 0), (r, r));
     let a12 = a.view((0, r), (r, k));
     let a21 = a.view((r, 0), (k, r)).into_owned();
-    let a22 = a.view((r, r), (k, k)).into_owned();
+    let mut a22 = a.view((r, r), (k, k)).into_owned();
+    if sys.is_discrete() {
+        for i in 0..k {
+            a22[(i, i)] -= 1.0;
+        }
+    }
     let (b1, b2) = (b.rows(0, r), b.rows(r, k).into_owned());
     let (c1, c2) = (c.columns(0, r), c.columns(r, k));
     let lu = a22.lu();
@@ -282,7 +304,10 @@ fn residualise(sys: &StateSpace, r: usize) -> Result<StateSpace> {
     };
     let x = lu.solve(&a21).ok_or_else(singular)?; // A₂₂⁻¹ A₂₁
     let y = lu.solve(&b2).ok_or_else(singular)?; // A₂₂⁻¹ B₂
-    StateSpace::new(a11 - a12 * &x, b1 - a12 * &y, c1 - c2 * &x, d - c2 * &y)
+    Ok(
+        StateSpace::new(a11 - a12 * &x, b1 - a12 * &y, c1 - c2 * &x, d - c2 * &y)?
+            .in_domain(sys.domain()),
+    )
 }
 
 /// `G = G_s + G_u`: the stable part (with D) and the unstable part (strictly proper), by an
@@ -290,6 +315,18 @@ fn residualise(sys: &StateSpace, r: usize) -> Result<StateSpace> {
 /// Sylvester equation that decouples the two blocks.
 fn additive_split(sys: &StateSpace) -> Result<(StateSpace, StateSpace)> {
     let n = sys.n_states();
+    if sys.is_discrete() {
+        super::gramian::check_stable(sys, "balred of a discrete-time model (stable ones only)")?;
+        let (m, p) = (sys.n_inputs(), sys.n_outputs());
+        let empty = StateSpace::new(
+            DMatrix::zeros(0, 0),
+            DMatrix::zeros(0, m),
+            DMatrix::zeros(p, 0),
+            DMatrix::zeros(p, m),
+        )?
+        .in_domain(sys.domain());
+        return Ok((sys.clone(), empty));
+    }
     let poles = eigenvalues(sys.a())?;
     let scale = sys.a().norm().max(f64::MIN_POSITIVE);
     if let Some(&p) = poles

@@ -320,12 +320,12 @@ fn the_domain_round_trips_through_serde_and_is_validated() {
 }
 
 /// The structure and design tools keep a discrete model discrete (minreal, state feedback),
-/// or refuse what they compute for continuous time only (the Gramians of `gram` and the
+/// and compute in discrete time what differs there (the Gramians of the Stein equations and the
 /// reductions built on them), instead of reading a difference equation as a differential one.
 #[test]
-fn structure_and_design_keep_or_refuse_the_domain() {
+fn structure_and_design_keep_the_domain() {
     use dynsys::design::{dlqr, state_feedback};
-    use dynsys::structure::{Gramian, gram, hsvd};
+    use dynsys::structure::{Gramian, Reduction, balred, gram, hsvd};
     let ts = 0.1;
     let d = TransferFunction::new(&[1.0], &[1.0, 3.0, 2.0])
         .unwrap()
@@ -352,11 +352,77 @@ fn structure_and_design_keep_or_refuse_the_domain() {
     let closed = state_feedback(&d, &k).unwrap();
     assert_eq!(closed.sample_time(), Some(ts));
     assert!(closed.is_stable().unwrap());
-    // the continuous-time Gramians refuse a discrete model
-    for e in [
-        gram(&d, Gramian::Controllability).unwrap_err(),
-        hsvd(&d).unwrap_err(),
-    ] {
-        assert!(e.to_string().contains("dlyap"), "{e}");
+    // the discrete Gramians are the sums Σ Aᵏ B Bᵀ (Aᵀ)ᵏ and Σ (Aᵀ)ᵏ Cᵀ C Aᵏ (summed here
+    // until the terms are below rounding: the poles are e^{-0.1}, e^{-0.2})
+    let (mut wc, mut wo) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
+    let (mut ak, bbt, ctc) = (
+        DMatrix::<f64>::identity(2, 2),
+        d.b() * d.b().transpose(),
+        d.c().transpose() * d.c(),
+    );
+    for _ in 0..2000 {
+        wc += &ak * &bbt * ak.transpose();
+        wo += ak.transpose() * &ctc * &ak;
+        ak = d.a() * ak;
     }
+    let wc_ours = gram(&d, Gramian::Controllability).unwrap();
+    let wo_ours = gram(&d, Gramian::Observability).unwrap();
+    assert!(
+        (&wc_ours - &wc).norm() <= GRAMIAN_TOL * wc.norm(),
+        "{wc_ours} vs {wc}"
+    );
+    assert!(
+        (&wo_ours - &wo).norm() <= GRAMIAN_TOL * wo.norm(),
+        "{wo_ours} vs {wo}"
+    );
+    // Hankel singular values are invariant under the bilinear map: those of the sampled model
+    // equal those of its Tustin inverse (a continuous model, continuous Gramians)
+    let hd = hsvd(&d).unwrap();
+    let hc = hsvd(&d.d2c(D2c::Tustin).unwrap()).unwrap();
+    for (a, b) in hd.iter().zip(&hc) {
+        assert!((a - b).abs() <= GRAMIAN_TOL * hd[0], "{hd:?} vs {hc:?}");
+    }
+    // balanced reduction in z: the a-priori bound on the unit circle, the dc gain at z = 1 kept
+    // by residualisation
+    for method in [Reduction::Truncate, Reduction::MatchDc] {
+        let red = balred(&d, 1, method).unwrap();
+        assert_eq!(
+            (red.system.n_states(), red.system.sample_time()),
+            (1, Some(ts))
+        );
+        for k in 0..=200 {
+            let z = Complex64::from_polar(1.0, std::f64::consts::PI * k as f64 / 200.0);
+            let e = (red.system.eval(z)[(0, 0)] - d.eval(z)[(0, 0)]).norm();
+            assert!(
+                e <= red.error_bound * (1.0 + GRAMIAN_TOL),
+                "{method:?}: {e} at {z}"
+            );
+        }
+        if method == Reduction::MatchDc {
+            let (g0, r0) = (
+                d.dc_gain().unwrap()[(0, 0)],
+                red.system.dc_gain().unwrap()[(0, 0)],
+            );
+            assert!((g0 - r0).abs() <= GRAMIAN_TOL * g0.abs(), "{r0} vs {g0}");
+        }
+    }
+    // a discrete model outside the unit circle has no Gramian
+    let unstable = StateSpace::new_discrete(
+        dmatrix![1.5],
+        dmatrix![1.0],
+        dmatrix![1.0],
+        dmatrix![0.0],
+        ts,
+    )
+    .unwrap();
+    assert!(matches!(
+        gram(&unstable, Gramian::Controllability),
+        Err(Error::Unstable { .. })
+    ));
+    assert!(balred(&unstable, 1, Reduction::Truncate).is_err());
 }
+
+/// Gramians, Hankel singular values and reductions of a well-conditioned 2-state model agree
+/// with independent sums and the bilinear invariance to a few hundred roundings (the sums
+/// themselves accumulate ~2000 terms).
+const GRAMIAN_TOL: f64 = 1e-12;
