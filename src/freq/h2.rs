@@ -3,7 +3,7 @@
 use super::FrequencyDomain;
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
-use crate::structure::{Gramian, dlyapchol, gram_factor};
+use crate::structure::{Gramian, gram_factor};
 
 /// `‖G‖₂ = √trace(D Dᵀ + C P Cᵀ)` of a discrete model, `A P Aᵀ − P + B Bᵀ = 0` (see
 /// [`h2_norm`]), of a model with its poles inside the unit circle.
@@ -12,7 +12,8 @@ fn discrete_h2(ss: &StateSpace) -> Result<f64> {
     if ss.n_states() == 0 {
         return Ok(d2.sqrt());
     }
-    let r = dlyapchol(ss.a(), ss.b())?;
+    // the discrete controllability Gramian's factor (gram_factor picks dlyapchol)
+    let r = gram_factor(ss, Gramian::Controllability)?;
     Ok(((r * ss.c().transpose()).norm_squared() + d2).sqrt())
 }
 
