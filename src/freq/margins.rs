@@ -95,8 +95,8 @@ pub struct Margins {
 ///
 /// **Discrete loops** (`L(z)`, sample time `Ts`): the same on `L(e^{jωTs})`, `0 ≤ ω ≤ π/Ts`,
 /// the roots found on the Cayley image (see [`freq`](super)) and reported in rad/s. `ω = π/Ts`
-/// is a phase crossover when `L(−1) < 0` (python-control keeps `ωTs < π` only and misses it;
-/// MATLAB counts it); the stability margin's end is `π/Ts` instead of `∞`; the delay margin is
+/// is a phase crossover when `L(−1) < 0` (python-control keeps `ωTs < π` only and misses it);
+/// the stability margin's end is `π/Ts` instead of `∞`; the delay margin is
 /// in seconds, `PM/ω` — the delay `k Ts` of `z^{−k}` that equals it puts −1 on the curve
 /// (MATLAB's `allmargin` reports `PM/(ω Ts)` sample periods; python-control reports none);
 /// stable means every root of `D(z) + N(z)` inside the unit circle.
