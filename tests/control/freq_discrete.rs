@@ -634,3 +634,30 @@ fn discrete_and_continuous_models_never_meet() {
     assert_eq!(m1.stable, m2.stable);
     assert_close(m1.stability_margin, m2.stability_margin, 1e-12, "sm");
 }
+
+#[test]
+fn discrete_sensitivity_peaks_at_the_stability_margin() {
+    // Ms = ‖S‖∞ = 1 / min |1 + L(e^{jωTs})|: the level-set peak against the margins' minimum
+    for case in discrete("loops") {
+        let name = case["name"].as_str().unwrap_or("?");
+        if case["exact"]["stable"] != true {
+            continue;
+        }
+        let l = loop_tf(case);
+        let s = sensitivity(&l, &TransferFunction::gain(1.0)).expect("S");
+        assert_eq!(s.domain(), l.domain(), "{name}");
+        let p = hinf_norm(&s).expect("hinf");
+        assert_close(
+            p.value,
+            1.0 / f(&case["exact"]["sm"]),
+            HINF,
+            &format!("{name} Ms"),
+        );
+        assert_close(
+            p.frequency,
+            f(&case["exact"]["wms"]),
+            STATIONARY_W,
+            &format!("{name} Ms frequency"),
+        );
+    }
+}
