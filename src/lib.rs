@@ -67,13 +67,14 @@
 #![forbid(unsafe_code)]
 
 // in the order the files build on each other (no file imports one above it):
-// error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis <- sim
+// format <- error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis <- sim
 //       <- linearize, delay, connect, sfg <- models, units
 pub mod analysis;
 pub mod connect;
 mod conversions;
 pub mod delay;
 pub mod error;
+pub mod format;
 mod interconnect;
 mod linalg;
 pub mod linearize;

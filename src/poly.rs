@@ -10,6 +10,7 @@ use std::ops::{Add, Mul, Neg, Sub};
 use num_complex::Complex64;
 
 use crate::error::{Error, Result, check_finite};
+use crate::format::{Digits, pad, real};
 use crate::linalg::conjugate::{pair_conjugates, symmetric};
 use crate::linalg::roots;
 use crate::linalg::tolerance::REAL_ROOT;
@@ -340,48 +341,100 @@ impl Neg for Poly {
     }
 }
 
-/// Formats a coefficient the way a person writes it: shortest round-trip form.
-pub(crate) fn fmt_number(x: f64) -> String {
-    format!("{x}")
-}
-
 impl Poly {
-    /// Formats the polynomial in the variable `var` (e.g. `"s"` or `"z"`).
+    /// Formats the polynomial in the variable `var` (e.g. `"s"` or `"z"`), numbers as
+    /// [`Display`](fmt::Display) writes them.
     pub fn to_string_in(&self, var: &str) -> String {
-        if self.is_zero() {
-            return "0".to_string();
-        }
+        self.display_in(var).to_string()
+    }
+
+    /// The polynomial in the variable `var`, for `format!`: honours the precision
+    /// (`{:.4}`: 4 significant digits) as [`Display`](fmt::Display) does.
+    ///
+    /// ```
+    /// use dynsys::Poly;
+    /// let p = Poly::new(&[0.5, -2.0, 1.0 / 3.0])?;
+    /// assert_eq!(format!("{:.3}", p.display_in("z")), "0.5 z^2 - 2 z + 0.333");
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn display_in<'a>(&'a self, var: &'a str) -> PolyDisplay<'a> {
+        PolyDisplay { poly: self, var }
+    }
+
+    /// The terms as written, highest power first: the sign (`-` or `+`) and the term without
+    /// it (`0.002 s^2`, `s`, `9`).
+    pub(crate) fn terms(&self, var: &str, digits: Digits) -> Vec<(char, String)> {
         let n = self.degree();
-        let mut out = String::new();
+        let mut out = Vec::new();
         for (i, &c) in self.coeffs.iter().enumerate() {
             if c == 0.0 {
                 continue;
             }
             let power = n - i;
-            let mag = c.abs();
+            let mag = real(c.abs(), digits);
+            let sign = if c < 0.0 { '-' } else { '+' };
+            let term = match power {
+                0 => mag,
+                1 if mag == "1" => var.to_string(),
+                1 => format!("{mag} {var}"),
+                _ if mag == "1" => format!("{var}^{power}"),
+                _ => format!("{mag} {var}^{power}"),
+            };
+            out.push((sign, term));
+        }
+        out
+    }
+
+    /// The polynomial as one line: `-2 s^2 - 1`, `0` for the zero polynomial.
+    pub(crate) fn line(&self, var: &str, digits: Digits) -> String {
+        if self.is_zero() {
+            return "0".to_string();
+        }
+        let mut out = String::new();
+        for (sign, term) in self.terms(var, digits) {
             if out.is_empty() {
-                if c < 0.0 {
+                if sign == '-' {
                     out.push('-');
                 }
             } else {
-                out.push_str(if c < 0.0 { " - " } else { " + " });
+                out.push_str(if sign == '-' { " - " } else { " + " });
             }
-            let term = match power {
-                0 => fmt_number(mag),
-                1 if mag == 1.0 => var.to_string(),
-                1 => format!("{} {var}", fmt_number(mag)),
-                _ if mag == 1.0 => format!("{var}^{power}"),
-                _ => format!("{} {var}^{power}", fmt_number(mag)),
-            };
             out.push_str(&term);
         }
         out
     }
 }
 
+/// A polynomial in a named variable, for `format!` (from [`Poly::display_in`]).
+#[derive(Debug, Clone, Copy)]
+pub struct PolyDisplay<'a> {
+    poly: &'a Poly,
+    var: &'a str,
+}
+
+impl fmt::Display for PolyDisplay<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        pad(f, &self.poly.line(self.var, Digits::of(f)))
+    }
+}
+
+/// In `s`, highest power first, zero terms left out, numbers by the crate's rule
+/// ([`dynsys::format`](crate::format)): the fewest digits that give the coefficient back to
+/// 15 significant digits, exponent form below `1e-4` and from `1e6`; `{:.4}` shows 4
+/// significant digits, `{:#}` the exact round trip.
+///
+/// ```
+/// use dynsys::Poly;
+/// // the fin servo's forward path as a product computes it (4-306)
+/// let p = Poly::new(&[6.000000000000001e-7, 0.002045000000000001, 0.7224, 0.0])?;
+/// assert_eq!(p.to_string(), "6e-7 s^3 + 0.002045 s^2 + 0.7224 s");
+/// assert_eq!(format!("{:.2}", p), "6e-7 s^3 + 0.002 s^2 + 0.72 s");
+/// assert_eq!(format!("{:#}", p), "6.000000000000001e-7 s^3 + 0.002045000000000001 s^2 + 0.7224 s");
+/// # Ok::<(), dynsys::Error>(())
+/// ```
 impl fmt::Display for Poly {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.to_string_in("s"))
+        pad(f, &self.line("s", Digits::of(f)))
     }
 }
 

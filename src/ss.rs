@@ -8,6 +8,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use crate::error::{Error, Result, check_finite, check_index};
+use crate::format::{Digits, labelled_matrix};
 use crate::linalg::balance::balanced_similarity;
 use crate::linalg::condition::invert_checked;
 use crate::linalg::eigen::eigenvalues;
@@ -453,6 +454,45 @@ impl StateSpace {
             ]
             .iter()
             .all(|(x, y)| close(x, y))
+    }
+}
+
+/// The four matrices as aligned blocks (`A = [ … ]`, each column right-aligned), numbers by
+/// the crate's rule ([`dynsys::format`](crate::format): `{:.4}` shows 4 significant digits);
+/// a model without states shows `D` alone.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// let g = TransferFunction::new(&[4500.0], &[1.0, 361.2, 4500.0])?.to_state_space()?;
+/// assert_eq!(g.to_string(), "\
+/// A = [ -361.2  -4500 ]
+///     [      1      0 ]
+///
+/// B = [ 1 ]
+///     [ 0 ]
+///
+/// C = [ 0  4500 ]
+///
+/// D = [ 0 ]");
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+impl std::fmt::Display for StateSpace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let digits = Digits::of(f);
+        let blocks: Vec<String> = if self.n_states() == 0 {
+            vec![labelled_matrix("D", &self.d, digits)]
+        } else {
+            [
+                ("A", &self.a),
+                ("B", &self.b),
+                ("C", &self.c),
+                ("D", &self.d),
+            ]
+            .iter()
+            .map(|(name, m)| labelled_matrix(name, m, digits))
+            .collect()
+        };
+        f.write_str(&blocks.join("\n\n"))
     }
 }
 

@@ -7,6 +7,7 @@ use approx::RelativeEq;
 use num_complex::Complex64;
 
 use crate::error::{Error, Result};
+use crate::format::Digits;
 pub use crate::lti::FeedbackSign;
 use crate::poly::{Poly, forward_ops};
 
@@ -346,20 +347,67 @@ impl Neg for TransferFunction {
 
 forward_ops!(TransferFunction, gain; Add add, Sub sub, Mul mul, Div div);
 
-impl fmt::Display for TransferFunction {
-    /// A fraction on three lines, numerator and denominator centred over a bar.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = self.num.to_string();
-        let d = self.den.to_string();
+impl TransferFunction {
+    /// The transfer function in the variable `var` (`"s"`, or `"z"` for a sampled one), for
+    /// `format!`: honours the precision as [`Display`](fmt::Display) does.
+    ///
+    /// ```
+    /// use dynsys::TransferFunction;
+    /// let g = TransferFunction::new(&[0.1], &[1.0, -0.9])?;
+    /// assert_eq!(g.display_in("z").to_string(), "  0.1\n-------\nz - 0.9");
+    /// # Ok::<(), dynsys::Error>(())
+    /// ```
+    pub fn display_in<'a>(&'a self, var: &'a str) -> TfDisplay<'a> {
+        TfDisplay { tf: self, var }
+    }
+
+    /// Numerator and denominator centred over a bar (one line for a denominator `1`).
+    fn fraction(&self, var: &str, digits: Digits) -> String {
+        let n = self.num.line(var, digits);
+        let d = self.den.line(var, digits);
         if d == "1" {
-            return f.write_str(&n);
+            return n;
         }
         let w = n.chars().count().max(d.chars().count());
         let pad = |s: &str| {
             let l = s.chars().count();
             format!("{}{}", " ".repeat((w - l) / 2), s)
         };
-        write!(f, "{}\n{}\n{}", pad(&n), "-".repeat(w), pad(&d))
+        format!("{}\n{}\n{}", pad(&n), "-".repeat(w), pad(&d))
+    }
+}
+
+/// A transfer function in a named variable, for `format!` (from
+/// [`TransferFunction::display_in`]).
+#[derive(Debug, Clone, Copy)]
+pub struct TfDisplay<'a> {
+    tf: &'a TransferFunction,
+    var: &'a str,
+}
+
+impl fmt::Display for TfDisplay<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.tf.fraction(self.var, Digits::of(f)))
+    }
+}
+
+/// A fraction on three lines in `s`, numerator and denominator centred over a bar, numbers as
+/// [`Poly`] writes them (`{:.4}`: 4 significant digits, `{:#}`: the exact round trip).
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use dynsys::models::fin_servo::FinServo;
+/// let g = FinServo::default().forward_path_closed_form(1.0)?; // (4-306), K = 1
+/// let text = g.to_string();
+/// let lines: Vec<&str> = text.lines().collect();
+/// assert_eq!(lines[2], "6e-7 s^3 + 0.002045 s^2 + 0.7224 s");
+/// assert_eq!((lines[0].trim(), lines[1]), ("9", "-".repeat(lines[2].len()).as_str()));
+/// assert_eq!(format!("{g:.3}").lines().last(), Some("6e-7 s^3 + 0.00205 s^2 + 0.722 s"));
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+impl fmt::Display for TransferFunction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.fraction("s", Digits::of(f)))
     }
 }
 

@@ -5,6 +5,7 @@ use std::io::Write;
 use super::plumbing::Sink;
 use super::step_info::{StepInfo, StepInfoOptions};
 use crate::error::{Error, Result};
+use crate::format::{Digits, real};
 
 /// The result of a run: times, states and outputs on the grid (or every k-th sample of it,
 /// see [`Record::every`](super::Record::every)), each signal a contiguous slice.
@@ -198,5 +199,66 @@ impl Response {
             writeln!(w)?;
         }
         w.flush()
+    }
+}
+
+/// A summary: the number of samples and the time span, then one aligned line per state and
+/// output with its initial, final, least and greatest value. Numbers by the crate's rule
+/// ([`dynsys::format`](crate::format): `{:.4}` shows 4 significant digits). The samples
+/// themselves are in [`times`](Response::times), [`state`](Response::state),
+/// [`output`](Response::output) and [`write_csv`](Response::write_csv).
+///
+/// ```
+/// use dynsys::prelude::*;
+/// let g = TransferFunction::new(&[1.0], &[1.0, 1.0])?.to_state_space()?;
+/// let r = Rk4::new(0.01)?.step_response(&g, 0, 1.0)?;
+/// assert_eq!(format!("{r:.4}"), "\
+/// 101 samples, t = 0 … 1 s
+///     initial   final  min     max
+/// x0        0  0.6321    0  0.6321
+/// y0        0  0.6321    0  0.6321");
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+impl std::fmt::Display for Response {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let d = Digits::of(f);
+        let ns = self.n_samples;
+        let (t0, t1) = match (self.t.first(), self.t.last()) {
+            (Some(a), Some(b)) => (*a, *b),
+            _ => return write!(f, "0 samples"),
+        };
+        write!(f, "{ns} samples, t = {} … {} s", real(t0, d), real(t1, d))?;
+        let mut rows: Vec<[String; 5]> = vec![[
+            String::new(),
+            "initial".into(),
+            "final".into(),
+            "min".into(),
+            "max".into(),
+        ]];
+        let signals = (0..self.n_states)
+            .map(|i| (format!("x{i}"), self.state(i)))
+            .chain((0..self.n_outputs).map(|i| (format!("y{i}"), self.output(i))));
+        for (name, v) in signals {
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            rows.push([
+                name,
+                real(v[0], d),
+                real(v[ns - 1], d),
+                real(lo, d),
+                real(hi, d),
+            ]);
+        }
+        let widths: Vec<usize> = (0..5)
+            .map(|j| rows.iter().map(|r| r[j].chars().count()).max().unwrap_or(0))
+            .collect();
+        for row in &rows {
+            let mut line = format!("{:<w$}", row[0], w = widths[0]);
+            for j in 1..5 {
+                line.push_str(&format!("  {:>w$}", row[j], w = widths[j]));
+            }
+            write!(f, "\n{}", line.trim_end())?;
+        }
+        Ok(())
     }
 }

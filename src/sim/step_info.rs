@@ -13,6 +13,7 @@
 //! signal over one step (values).
 
 use crate::error::{Error, Result};
+use crate::format::{Digits, real};
 
 /// Options of [`StepInfo`]: the rise-time limits and the settling band.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -245,5 +246,57 @@ impl StepInfo {
             peak_time,
             steady_state: yss,
         })
+    }
+}
+
+/// One figure a line, aligned, with units (times in s, overshoot in %); a figure the run does
+/// not show says so instead of `NaN` (`not reached` for a rise level never crossed,
+/// `not settled` when the last sample is still outside the band). Numbers by the crate's rule
+/// ([`dynsys::format`](crate::format): `{:.4}` shows 4 significant digits).
+///
+/// ```
+/// use dynsys::sim::{StepInfo, StepInfoOptions};
+/// let t: Vec<f64> = (0..=10_000).map(|k| k as f64 * 1e-3).collect();
+/// let y: Vec<f64> = t.iter().map(|t| 1.0 - (-t).exp()).collect();
+/// let info = StepInfo::from_signal(&t, &y, Some(1.0), &StepInfoOptions::default())?;
+/// let text = format!("{info:.4}");
+/// assert!(text.contains("rise time      2.197 s"), "{text}");
+/// assert!(text.contains("overshoot      0 %"), "{text}");
+/// let short = StepInfo::from_signal(&t[..500], &y[..500], Some(1.0), &StepInfoOptions::default())?;
+/// assert!(short.to_string().contains("settling time  not settled"));
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+impl std::fmt::Display for StepInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let d = Digits::of(f);
+        let time = |t: f64, missing: &str| {
+            if t.is_nan() {
+                missing.to_string()
+            } else {
+                format!("{} s", real(t, d))
+            }
+        };
+        let lines = [
+            ("rise time", time(self.rise_time, "not reached")),
+            ("settling time", time(self.settling_time, "not settled")),
+            ("settling min", real(self.settling_min, d)),
+            ("settling max", real(self.settling_max, d)),
+            ("overshoot", format!("{} %", real(self.overshoot, d))),
+            ("undershoot", format!("{} %", real(self.undershoot, d))),
+            (
+                "peak",
+                format!(
+                    "{} at t = {}",
+                    real(self.peak, d),
+                    time(self.peak_time, "-")
+                ),
+            ),
+            ("steady state", real(self.steady_state, d)),
+        ];
+        let text: Vec<String> = lines
+            .iter()
+            .map(|(name, value)| format!("{name:<15}{value}"))
+            .collect();
+        f.write_str(&text.join("\n"))
     }
 }
