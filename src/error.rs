@@ -120,6 +120,13 @@ pub enum Error {
         /// The limit that was exceeded.
         limit: usize,
     },
+    /// Writing output (a plot's SVG file) failed.
+    Io {
+        /// The file, or what was being written.
+        path: String,
+        /// The reason the system or the drawing library gave.
+        reason: String,
+    },
 }
 
 impl fmt::Display for Error {
@@ -179,6 +186,7 @@ impl fmt::Display for Error {
             Error::TooComplex { what, limit } => {
                 write!(f, "too complex: more {what} than the limit of {limit}")
             }
+            Error::Io { path, reason } => write!(f, "cannot write {path}: {reason}"),
         }
     }
 }

@@ -80,6 +80,8 @@ mod linalg;
 pub mod linearize;
 mod lti;
 pub mod models;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod poly;
 pub mod sfg;
 pub mod sim;

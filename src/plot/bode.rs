@@ -1,0 +1,236 @@
+//! [`BodePlot`]: magnitude (dB) and phase (degrees) over a logarithmic frequency axis, several
+//! systems overlaid, stability margins marked.
+
+use std::path::{Path, PathBuf};
+
+use super::axis::{Axis, Scale};
+use super::geometry::interpolate;
+use super::line::{SIZE_TWO_PANELS, write_svg};
+use super::render::{Curve, Figure, Mark, Panel};
+use super::style::{Colour, LineStyle};
+use crate::analysis::Bode;
+use crate::error::{Error, Result};
+use crate::format::number;
+use crate::tf::TransferFunction;
+
+/// Stability margins to mark on a Bode plot, as python-control's `stability_margins` returns
+/// them: gain margin as a ratio, phase margin in degrees, and their frequencies. A figure
+/// that is not finite is not drawn (no crossover: an infinite margin).
+///
+/// Fill it from the frequency-analysis functions' margins when those exist, or from your own
+/// numbers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarginMarks {
+    /// Gain margin `1 / |L(jω_pc)|` (a ratio; drawn in dB).
+    pub gain_margin: f64,
+    /// Phase margin `180° + arg L(jω_gc)` in degrees.
+    pub phase_margin: f64,
+    /// Phase crossover `ω_pc` (rad/s), where the phase is −180°.
+    pub phase_crossover: f64,
+    /// Gain crossover `ω_gc` (rad/s), where `|L| = 1`.
+    pub gain_crossover: f64,
+}
+
+/// A Bode plot: `20 log10 |G(jω)|` above, `arg G(jω)` (unwrapped, degrees) below, over a
+/// logarithmic ω; each system in its own style ([`LineStyle::nth`]), a legend where it
+/// covers no data, and margins marked with [`margins`](BodePlot::margins).
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use dynsys::plot::{BodePlot, MarginMarks};
+/// // fin servo loop with La neglected, K = 1 (4-S-2): 4500 / (s (s + 361.2))
+/// let l = TransferFunction::new(&[4500.0], &[1.0, 361.2, 0.0])?;
+/// let w = logspace(0.0, 4.0, 400);
+/// let wgc = 12.2;  // |L(j wgc)| = 1, about
+/// let pm = 180.0 + l.eval(Complex64::new(0.0, wgc)).arg().to_degrees();
+/// let svg = BodePlot::new("fin servo loop, K = 1")
+///     .transfer_function("L(s)", &l, &w)
+///     .margins(MarginMarks { gain_margin: f64::INFINITY, phase_margin: pm,
+///         phase_crossover: f64::NAN, gain_crossover: wgc })
+///     .to_svg()?;
+/// assert!(svg.contains("L(s)") && svg.contains("PM = 88"));
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodePlot {
+    title: String,
+    systems: Vec<(String, Bode)>,
+    margins: Vec<(usize, MarginMarks)>,
+    caption: Option<String>,
+    size: Option<(u32, u32)>,
+    error: Option<Error>,
+}
+
+impl BodePlot {
+    /// An empty Bode plot with a title.
+    pub fn new(title: impl Into<String>) -> BodePlot {
+        BodePlot {
+            title: title.into(),
+            systems: Vec::new(),
+            margins: Vec::new(),
+            caption: None,
+            size: None,
+            error: None,
+        }
+    }
+
+    /// Adds a system's Bode data ([`TransferFunction::bode`],
+    /// [`bode_from_response`](crate::analysis::bode_from_response)).
+    pub fn add(mut self, label: impl Into<String>, bode: &Bode) -> BodePlot {
+        let label = label.into();
+        let n = bode.w.len();
+        if bode.magnitude_db.len() != n || bode.phase_deg.len() != n {
+            self.error.get_or_insert(Error::DimensionMismatch {
+                what: format!("magnitude and phase of `{label}` (one per frequency)"),
+                expected: (n, 1),
+                found: (bode.magnitude_db.len().min(bode.phase_deg.len()), 1),
+            });
+            return self;
+        }
+        self.systems.push((label, bode.clone()));
+        self
+    }
+
+    /// Adds a transfer function at the frequencies `w` (rad/s).
+    pub fn transfer_function(
+        self,
+        label: impl Into<String>,
+        g: &TransferFunction,
+        w: &[f64],
+    ) -> BodePlot {
+        self.add(label, &g.bode(w))
+    }
+
+    /// Marks the margins of the system added last: the gain margin as a segment from the
+    /// magnitude at `ω_pc` up to 0 dB, the phase margin as a segment from −180° (on the
+    /// phase curve's branch) to the phase at `ω_gc`, each with its value.
+    pub fn margins(mut self, m: MarginMarks) -> BodePlot {
+        match self.systems.len() {
+            0 => {
+                self.error.get_or_insert(Error::Invalid {
+                    what: "Bode plot: margins marked before any system was added".into(),
+                });
+            }
+            n => self.margins.push((n - 1, m)),
+        }
+        self
+    }
+
+    /// A note printed under the plot.
+    pub fn caption(mut self, text: impl Into<String>) -> BodePlot {
+        self.caption = Some(text.into());
+        self
+    }
+
+    /// The picture's size in pixels (default 900 × 720).
+    pub fn size(mut self, width: u32, height: u32) -> BodePlot {
+        self.size = Some((width.max(200), height.max(200)));
+        self
+    }
+
+    fn figure(&self) -> Result<Figure> {
+        if let Some(e) = &self.error {
+            return Err(e.clone());
+        }
+        if self.systems.is_empty() {
+            return Err(Error::Empty {
+                what: format!("Bode plot `{}` (no systems)", self.title),
+            });
+        }
+        let w_axis = || Axis::new("frequency ω (rad/s)", Scale::Log, 0.0);
+        let mut mag = Panel::new(
+            w_axis(),
+            Axis::new("magnitude |G(jω)| (dB)", Scale::Linear, 0.05),
+        );
+        mag.x.tick_labels = false;
+        let mut phase = Panel::new(
+            w_axis(),
+            Axis::new("phase arg G(jω) (°)", Scale::Degrees, 0.05),
+        );
+        phase.legend = false;
+        let n = self.systems.len();
+        for (k, (label, b)) in self.systems.iter().enumerate() {
+            let curve = |values: &[f64], label: Option<String>| Curve {
+                label,
+                points: b.w.iter().copied().zip(values.iter().copied()).collect(),
+                style: LineStyle::nth(k),
+                marker_phase: k as f64 / n as f64,
+            };
+            mag.curves.push(curve(&b.magnitude_db, Some(label.clone())));
+            phase.curves.push(curve(&b.phase_deg, None));
+        }
+        for &(k, m) in &self.margins {
+            mark_margins(&self.systems[k].1, m, Colour::nth(k), &mut mag, &mut phase);
+        }
+        Ok(Figure {
+            title: self.title.clone(),
+            caption: self.caption.clone(),
+            size: self.size.unwrap_or(SIZE_TWO_PANELS),
+            panels: vec![mag, phase],
+        })
+    }
+
+    /// The plot as an SVG document.
+    ///
+    /// # Errors
+    /// [`Error::Empty`] without systems; [`Error::DimensionMismatch`] for Bode data whose
+    /// magnitude or phase has not one value per frequency; [`Error::Invalid`] for margins
+    /// given before a system.
+    pub fn to_svg(&self) -> Result<String> {
+        self.figure()?.to_svg()
+    }
+
+    /// Writes the plot as an SVG file; returns the path written.
+    ///
+    /// # Errors
+    /// As [`to_svg`](BodePlot::to_svg); [`Error::Io`] if the file cannot be written.
+    pub fn save_svg(&self, path: impl AsRef<Path>) -> Result<PathBuf> {
+        write_svg(&self.to_svg()?, path.as_ref())
+    }
+}
+
+/// The value of Bode data at `w`, interpolated linearly in log ω.
+fn at(b: &Bode, values: &[f64], w: f64) -> f64 {
+    let lw: Vec<f64> = b.w.iter().map(|w| w.log10()).collect();
+    interpolate(&lw, values, w.log10())
+}
+
+fn mark_margins(b: &Bode, m: MarginMarks, colour: Colour, mag: &mut Panel, phase: &mut Panel) {
+    let gm_db = 20.0 * m.gain_margin.log10();
+    if gm_db.is_finite() && m.phase_crossover > 0.0 && m.phase_crossover.is_finite() {
+        let w = m.phase_crossover;
+        let y = at(b, &b.magnitude_db, w);
+        if y.is_finite() {
+            mag.marks.push(Mark::Segment {
+                from: (w, y),
+                to: (w, y + gm_db),
+                colour,
+                text: format!("GM = {:.3} dB at ω = {:.3} rad/s", number(gm_db), number(w)),
+            });
+            mag.marks.push(Mark::HLine {
+                y: y + gm_db,
+                text: "0 dB".into(),
+            });
+        }
+    }
+    if m.phase_margin.is_finite() && m.gain_crossover > 0.0 && m.gain_crossover.is_finite() {
+        let w = m.gain_crossover;
+        let y = at(b, &b.phase_deg, w);
+        if y.is_finite() {
+            phase.marks.push(Mark::Segment {
+                from: (w, y - m.phase_margin),
+                to: (w, y),
+                colour,
+                text: format!(
+                    "PM = {:.3}° at ω = {:.3} rad/s",
+                    number(m.phase_margin),
+                    number(w)
+                ),
+            });
+            phase.marks.push(Mark::HLine {
+                y: y - m.phase_margin,
+                text: format!("{:.4}°", number(y - m.phase_margin)),
+            });
+        }
+    }
+}
