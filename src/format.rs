@@ -359,7 +359,7 @@ mod tests {
         // an independent check: the printed value agrees with the value to 15 significant
         // digits (relative 5e-15 covers the rounding of the 15th digit)
         const FIFTEEN_DIGITS: f64 = 5e-15;
-        let mut x = 0.123456789012345678f64;
+        let mut x = 0.123_456_789_012_345_68_f64;
         for _ in 0..400 {
             x *= -1.7;
             let back: f64 = s(x).parse().unwrap();
@@ -412,7 +412,7 @@ mod tests {
 
     #[test]
     fn width_and_alignment() {
-        assert_eq!(format!("{:>8.3}|", Number(3.14159)), "    3.14|");
+        assert_eq!(format!("{:>8.3}|", Number(1.23456)), "    1.23|");
         assert_eq!(format!("{:<8}|", Number(-2.0)), "-2      |");
         assert_eq!(format!("{:^7}|", Number(1.5)), "  1.5  |");
         assert_eq!(format!("{:*>5}", Number(7.0)), "****7");

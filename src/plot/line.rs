@@ -47,7 +47,7 @@ struct Series {
 /// let motor = DcMotor::default().voltage_to_speed();          // ea [V] -> wm [rad/s]
 /// let sim = Rk4::new(1e-4)?;
 /// let one = sim.step_response(&motor, 0, 0.5)?;
-/// let half = sim.forced_response(&motor, &Constant(0.5), &[0.0; 3], 0.5)?;
+/// let half = sim.forced_response(&motor, &Constant(vec![0.5]), &[0.0; 3], 0.5)?;
 /// let svg = Plot::new("dc motor: speed under a voltage step")
 ///     .x_label("time t (s)")
 ///     .y_label("speed ωm (rad/s)")
@@ -305,7 +305,10 @@ impl Plot {
             }
             let r = &self.series[*reference].points;
             let (rx, ry): (Vec<f64>, Vec<f64>) = r.iter().copied().unzip();
-            if rx.windows(2).any(|w| !(w[0] < w[1])) {
+            if rx
+                .windows(2)
+                .any(|w| w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less))
+            {
                 return Err(Error::Invalid {
                     what: format!(
                         "difference panel: the x values of `{}` must increase",

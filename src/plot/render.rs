@@ -371,12 +371,7 @@ fn stroke(root: &Area, line: &[(f64, f64)], style: &LineStyle) -> Result<()> {
     let pts: Vec<(i32, i32)> = line.iter().map(|&p| px(p)).collect();
     match style.dash.pattern() {
         None => root.draw(&PathElement::new(pts, shape)),
-        Some((on, off)) => root.draw(&DashedPathElement::new(
-            pts.into_iter(),
-            on as i32,
-            off as i32,
-            shape,
-        )),
+        Some((on, off)) => root.draw(&DashedPathElement::new(pts, on as i32, off as i32, shape)),
     }
     .map_err(draw_error)
 }
@@ -766,4 +761,104 @@ fn draw_legend(
             .map_err(draw_error)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::axis::Scale;
+
+    fn area() -> Drawn {
+        Drawn {
+            area: Some(Rect {
+                x0: 100.0,
+                x1: 900.0,
+                y0: 50.0,
+                y1: 450.0,
+            }),
+            ..Drawn::default()
+        }
+    }
+
+    #[test]
+    fn the_legend_goes_where_no_curve_passes() {
+        let mut d = area();
+        assert_eq!(
+            free_place(&d, 200.0, 60.0),
+            Some((900.0 - 10.0 - 200.0, 60.0))
+        );
+        // a curve across the top: the legend goes to a lower corner
+        d.lines.push(vec![(100.0, 80.0), (900.0, 80.0)]);
+        let (_, y) = free_place(&d, 200.0, 60.0).unwrap();
+        assert!(y > 300.0, "{y}");
+        // a mark's note in the lower right: lower left
+        d.boxes.push(Rect {
+            x0: 850.0,
+            x1: 890.0,
+            y0: 420.0,
+            y1: 440.0,
+        });
+        assert_eq!(
+            free_place(&d, 200.0, 60.0),
+            Some((110.0, 450.0 - 10.0 - 60.0))
+        );
+        // a zigzag through the whole area: no place inside
+        d.lines.push(
+            (0..=40)
+                .map(|k| {
+                    (
+                        100.0 + 20.0 * k as f64,
+                        if k % 2 == 0 { 50.0 } else { 450.0 },
+                    )
+                })
+                .collect(),
+        );
+        assert_eq!(free_place(&d, 200.0, 60.0), None);
+    }
+
+    #[test]
+    fn a_legend_without_room_goes_right_of_the_panel() {
+        let x: Vec<f64> = (0..=400).map(|k| k as f64).collect();
+        let points: Vec<(f64, f64)> = x
+            .iter()
+            .map(|&x| (x, if (x as i64) % 8 < 4 { 0.0 } else { 1.0 }))
+            .collect();
+        let mut panel = Panel::new(
+            Axis::new("x", Scale::Linear, 0.0),
+            Axis::new("y", Scale::Linear, 0.0),
+        );
+        panel.curves.push(Curve {
+            label: Some("square wave".into()),
+            points,
+            style: LineStyle::nth(0),
+            marker_phase: 0.0,
+        });
+        let fig = Figure {
+            title: "full".into(),
+            caption: None,
+            size: (900, 540),
+            panels: vec![panel],
+        };
+        assert_eq!(fig.render(false).unwrap(), None);
+        let svg = fig.to_svg().unwrap();
+        let at = svg
+            .find(">\nsquare wave")
+            .or_else(|| svg.find(">square wave"))
+            .unwrap();
+        let tag = &svg[svg[..at].rfind("<text").unwrap()..at];
+        let x: f64 = tag
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let (lw, _) = fig.legend_size();
+        assert!(
+            x > 900.0 - lw - 2.0 * LEGEND_GAP_PX,
+            "legend text at x = {x}"
+        );
+    }
 }

@@ -250,8 +250,9 @@ impl StepInfo {
 }
 
 /// One figure a line, aligned, with units (times in s, overshoot in %); a figure the run does
-/// not show says so instead of `NaN` (`not reached` for a rise level never crossed,
-/// `not settled` when the last sample is still outside the band). Numbers by the crate's rule
+/// not show says so instead of `NaN` (`not reached` for a rise level never crossed and for
+/// the settling extremes, taken after the rise; `not settled` when the last sample is still
+/// outside the band). Numbers by the crate's rule
 /// ([`dynsys::format`](crate::format): `{:.4}` shows 4 significant digits).
 ///
 /// ```
@@ -276,11 +277,19 @@ impl std::fmt::Display for StepInfo {
                 format!("{} s", real(t, d))
             }
         };
+        // settling min and max are taken after the rise: none without one
+        let value = |v: f64| {
+            if v.is_nan() {
+                "not reached".to_string()
+            } else {
+                real(v, d)
+            }
+        };
         let lines = [
             ("rise time", time(self.rise_time, "not reached")),
             ("settling time", time(self.settling_time, "not settled")),
-            ("settling min", real(self.settling_min, d)),
-            ("settling max", real(self.settling_max, d)),
+            ("settling min", value(self.settling_min)),
+            ("settling max", value(self.settling_max)),
             ("overshoot", format!("{} %", real(self.overshoot, d))),
             ("undershoot", format!("{} %", real(self.undershoot, d))),
             (

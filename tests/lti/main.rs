@@ -10,5 +10,6 @@ mod common {
 
 mod bad_input;
 mod chapter;
+mod display;
 mod properties;
 mod reference;

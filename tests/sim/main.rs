@@ -16,5 +16,6 @@ mod common {
 mod alloc;
 mod batch;
 mod core;
+mod display;
 mod inputs;
 mod reference;

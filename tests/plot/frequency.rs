@@ -1,0 +1,108 @@
+//! Bode and Nyquist plots.
+
+use dynsys::plot::{BodePlot, MarginMarks, NyquistPlot};
+use dynsys::prelude::*;
+
+use crate::svg::{has_text, numbers, texts, unclean};
+
+/// The fin servo's loop with La neglected, K = 1 (4-S-2): 4500 / (s (s + 361.2)).
+fn fin_loop() -> TransferFunction {
+    TransferFunction::new(&[4500.0], &[1.0, 361.2, 0.0]).unwrap()
+}
+
+#[test]
+fn a_bode_plot_has_both_panels_every_system_and_clean_decades() {
+    let w = logspace(-1.0, 4.0, 300);
+    let l = fin_loop();
+    let svg = BodePlot::new("fin servo loop")
+        .transfer_function("K = 1", &l, &w)
+        .transfer_function("K = 10", &(10.0 * &l), &w)
+        .to_svg()
+        .unwrap();
+    for t in [
+        "fin servo loop",
+        "magnitude |G(jω)| (dB)",
+        "phase arg G(jω) (°)",
+        "frequency ω (rad/s)",
+        "K = 1",
+        "K = 10",
+    ] {
+        assert!(has_text(&svg, t), "{t} missing from {:?}", texts(&svg));
+    }
+    let labels = numbers(&svg);
+    for decade in ["0.1", "1", "10", "100", "1000", "10000"] {
+        assert!(labels.contains(&decade.to_string()), "{decade}: {labels:?}");
+    }
+    // phase ticks at multiples of 45°: the loop's phase runs from -90° to -180°
+    assert!(labels.contains(&"-90".to_string()) && labels.contains(&"-180".to_string()));
+    assert!(labels.iter().all(|l| !unclean(l)), "{labels:?}");
+}
+
+#[test]
+fn margins_are_marked_with_their_values() {
+    // L = 2 / (s + 1)^3: phase -180° at w = sqrt(3), |L| = 2 / 8 there, GM = 4 (12.04 dB);
+    // |L| = 1 at w = sqrt(2^(2/3) - 1), phase margin 180° - 3 atan(w)
+    let l = TransferFunction::new(&[2.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
+    let wgc = (2f64.powf(2.0 / 3.0) - 1.0).sqrt();
+    let pm = 180.0 - 3.0 * wgc.atan().to_degrees();
+    let svg = BodePlot::new("margins")
+        .transfer_function("L", &l, &logspace(-2.0, 2.0, 400))
+        .margins(MarginMarks {
+            gain_margin: 4.0,
+            phase_margin: pm,
+            phase_crossover: 3f64.sqrt(),
+            gain_crossover: wgc,
+        })
+        .to_svg()
+        .unwrap();
+    let t = texts(&svg);
+    assert!(
+        t.iter().any(|s| s == "GM = 12 dB at ω = 1.73 rad/s"),
+        "{t:?}"
+    );
+    assert!(
+        t.iter().any(|s| s.starts_with("PM = 67.6° at ω = 0.766")),
+        "{t:?}"
+    );
+    assert!(has_text(&svg, "-180°") && has_text(&svg, "0 dB"), "{t:?}");
+}
+
+#[test]
+fn margins_without_a_crossover_draw_nothing() {
+    let l = fin_loop();
+    let svg = BodePlot::new("no phase crossover")
+        .transfer_function("L", &l, &logspace(0.0, 3.0, 100))
+        .margins(MarginMarks {
+            gain_margin: f64::INFINITY,
+            phase_margin: f64::NAN,
+            phase_crossover: f64::NAN,
+            gain_crossover: f64::NAN,
+        })
+        .to_svg()
+        .unwrap();
+    assert!(
+        !texts(&svg)
+            .iter()
+            .any(|t| t.starts_with("GM") || t.starts_with("PM"))
+    );
+}
+
+#[test]
+fn a_nyquist_plot_marks_minus_one_and_mirrors_the_curve() {
+    let l = TransferFunction::new(&[2.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
+    let w = logspace(-2.0, 2.0, 300);
+    let svg = NyquistPlot::new("Nyquist")
+        .transfer_function("L", &l, &w)
+        .to_svg()
+        .unwrap();
+    for t in [
+        "L (ω > 0)",
+        "−1",
+        "real part Re G(jω)",
+        "imaginary part Im G(jω)",
+    ] {
+        assert!(has_text(&svg, t), "{t} missing from {:?}", texts(&svg));
+    }
+    // the mirror image: thin lines of the same colour
+    assert!(svg.contains("stroke-width=\"1\" points"));
+}
