@@ -10,6 +10,7 @@
 //! 4-11-1, `FinServo::default()`) with K = 1.
 
 use dynsys::Result;
+use dynsys::format::{complex, matrix, number};
 use dynsys::models::dc_motor::{DcMotor, DcMotorParams};
 use dynsys::models::fin_servo::{FinServo, FinServoParams};
 use dynsys::prelude::*;
@@ -57,10 +58,10 @@ fn main() -> Result<()> {
     );
     let ss = motor.to_state_space(&["Ea", "TL"], &["ia", "ωm", "θm"])?;
     println!(
-        "state diagram → state space, states {:?} (4-208):\nA = {}B = {}",
+        "state diagram → state space, states {:?} (4-208):\nA =\n{}\nB =\n{}",
         motor.state_nodes(),
-        ss.a(),
-        ss.b()
+        matrix(ss.a()),
+        matrix(ss.b())
     );
     let model = dc_motor.state_space();
     println!(
@@ -145,8 +146,10 @@ fn main() -> Result<()> {
     let info = damp(&cl.poles()?);
     for p in info {
         println!(
-            "  closed-loop pole {:.4}: ω_n = {:.3} rad/s, ζ = {:.4}",
-            p.pole, p.wn, p.zeta
+            "  closed-loop pole {:.7}: ω_n = {:.7} rad/s, ζ = {:.4}",
+            complex(p.pole),
+            number(p.wn),
+            number(p.zeta)
         );
     }
 

@@ -2,11 +2,14 @@
 //! `Ki/(Ra Bm + Ki Kb)` per volt, and the angle grows linearly — the motor is an integrator
 //! from voltage to angle (4-209). The model with La neglected is drawn beside the full one.
 //!
-//! Run with `cargo run --release --example dc_motor`; writes SVG plots into the folder it
-//! prints (`DYNSYS_OUT` or the system temp dir). `DYNSYS_FAST=1` shortens the run.
+//! Run with `cargo run --release --features plot --example dc_motor`; writes SVG plots into
+//! the folder it prints (`DYNSYS_OUT` or the system temp dir). `DYNSYS_FAST=1` shortens the
+//! run.
 mod common;
 
+use dynsys::format::number;
 use dynsys::models::dc_motor::{DcMotor, IA, THETA, WM};
+use dynsys::plot::{Plot, Signal};
 use dynsys::prelude::*;
 use dynsys::sim::FnInputs;
 
@@ -55,59 +58,51 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         full.output(IA)[n - 1]
     );
 
-    let tt = common::thin(t, 2000);
-    let tr = common::thin(reduced.times(), 2000);
-    let w_full = common::thin(full.output(WM), 2000);
-    let w_red = common::thin(reduced.output(WM), 2000);
-    let th_full = common::thin(theta, 2000);
-    let th_red = common::thin(reduced.output(THETA), 2000);
+    // the angle's asymptote: w_ss (t - sum of the time constants)
     let lag: f64 = motor.state_space().time_constants()?.iter().sum();
-    let asymptote: Vec<f64> = tt.iter().map(|&t| (w_ss * (t - lag)).max(0.0)).collect();
-    let ia_full = common::thin(full.output(IA), 2000);
-    let ia_red = common::thin(reduced.output(IA), 2000);
-
+    let asymptote: Vec<f64> = t.iter().map(|&t| (w_ss * (t - lag)).max(0.0)).collect();
+    let full_label = "full model (4-208)";
+    let dw_max = full
+        .output(WM)
+        .iter()
+        .zip(reduced.output(WM))
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     let written = [
-        common::plot(
-            &dir,
-            "speed.svg",
-            "dc motor: speed after a 12 V step",
-            "time t (s)",
-            "speed w_m (rad/s)",
-            &[
-                common::Series::new("full model (4-208)", &tt, &w_full),
-                common::Series::new("La neglected", &tr, &w_red),
-            ],
-        )?,
-        common::plot(
-            &dir,
-            "angle.svg",
-            "dc motor: angle grows linearly (integrator)",
-            "time t (s)",
-            "angle theta_m (rad)",
-            &[
-                common::Series::new("full model (4-208)", &tt, &th_full),
-                common::Series::new("La neglected", &tr, &th_red),
-                common::Series::new(
-                    "asymptote w_ss (t - sum of time constants)",
-                    &tt,
-                    &asymptote,
-                ),
-            ],
-        )?,
-        common::plot(
-            &dir,
-            "current.svg",
-            "dc motor: armature current after a 12 V step",
-            "time t (s)",
-            "current i_a (A)",
-            &[
-                common::Series::new("full model (4-208)", &tt, &ia_full),
-                common::Series::new("La neglected (jumps to ea/Ra)", &tr, &ia_red),
-            ],
-        )?,
+        Plot::new("dc motor: speed after a 12 V step")
+            .y_label("speed ωm (rad/s)")
+            .response(full_label, &full, Signal::Output(WM))
+            .response("La neglected", &reduced, Signal::Output(WM))
+            .difference(0, "ωm − ωm,full (rad/s)")
+            .caption(format!(
+                "Neglecting La changes the speed by at most {:.2} rad/s ({:.2} % of its final \
+                 value), while the current builds up: La/Ra is {:.2} % of the mechanical time \
+                 constant.",
+                number(dw_max),
+                number(100.0 * dw_max / w_ss),
+                number(100.0 * motor.electrical_time_constant() / motor.mechanical_time_constant())
+            ))
+            .save_svg(dir.join("speed.svg"))?,
+        Plot::new("dc motor: the angle grows linearly (an integrator)")
+            .y_label("angle θm (rad)")
+            .response(full_label, &full, Signal::Output(THETA))
+            .response("La neglected", &reduced, Signal::Output(THETA))
+            .line("asymptote ωss (t − Σ time constants)", t, &asymptote)
+            .save_svg(dir.join("angle.svg"))?,
+        Plot::new("dc motor: armature current after a 12 V step")
+            .y_label("current ia (A)")
+            .response(full_label, &full, Signal::Output(IA))
+            .response(
+                "La neglected (jumps to ea/Ra)",
+                &reduced,
+                Signal::Output(IA),
+            )
+            .x_range(0.0, 0.02)
+            .caption("The first 20 ms; the current then decays to what friction needs.")
+            .save_svg(dir.join("current.svg"))?,
     ];
     for p in &written {
-        println!("wrote {}", p.display());
+        common::wrote(p);
     }
     println!("output folder: {}", dir.display());
     Ok(())

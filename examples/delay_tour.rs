@@ -2,9 +2,12 @@
 //! the undershoot the chapter remarks on after (4-224), and exact-delay simulation compared with
 //! Padé approximations — open loop (mixing tank) and in a feedback loop (steel-rolling
 //! thickness control, Fig. 4-73(b)). Pictures go to the output folder printed at the end.
+//!
+//! Run with `cargo run --release --features plot --example delay_tour`.
 mod common;
 
 use dynsys::delay::{self, DelayedSystem};
+use dynsys::plot::{Plot, Signal};
 use dynsys::prelude::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -20,10 +23,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("\nrational approximations of e^(-s) (highest power first):");
     let show = |name: &str, g: &TransferFunction| {
         println!(
-            "  {name:<28} num {:?}\n  {:<28} den {:?}",
-            g.num().coeffs(),
+            "  {name:<28} num {:.6}\n  {:<28} den {:.6}",
+            g.num(),
             "",
-            g.den().coeffs()
+            g.den()
         );
     };
     show("Maclaurin (4-222), order 2", &delay::maclaurin(1.0, 2)?);
@@ -98,11 +101,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ex.settling_time,
         td_tank + 50f64.ln()
     );
-    let mut open_curves = vec![(
-        "exact delay".to_string(),
-        common::thin(exact.times(), 1500),
-        common::thin(exact.output(0), 1500),
-    )];
+    let mut open =
+        Plot::new("Mixing tank, concentration at the measuring point: exact delay vs Padé")
+            .y_label("measured concentration b(t) (per unit)")
+            .response("exact delay", &exact, Signal::Output(0));
     for n in [1usize, 2, 4, 8] {
         let r = sim.step_response(&tank.pade(n)?, 0, t_end)?;
         let (k, y_min) =
@@ -129,24 +131,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             info.rise_time,
             info.settling_time
         );
-        open_curves.push((
-            format!("Padé({n})"),
-            common::thin(r.times(), 1500),
-            common::thin(r.output(0), 1500),
-        ));
+        open = open.response(format!("Padé({n})"), &r, Signal::Output(0));
     }
-    let series: Vec<common::Series> = open_curves
-        .iter()
-        .map(|(l, t, y)| common::Series::new(l.clone(), t, y))
-        .collect();
-    let p1 = common::plot(
-        &dir,
-        "open_loop_step.svg",
-        "Mixing tank, concentration at the measuring point: exact delay vs Padé",
-        "time t (s)",
-        "measured concentration b(t) (per unit)",
-        &series,
-    )?;
+    let p1 = open
+        .difference_magnitude(0, "|b − b exact| (per unit)")
+        .caption(
+            "The exact output stays 0 until Td; each Padé approximation answers at once and \
+             undershoots (a right-half-plane zero); the error falls with the order.",
+        )
+        .save_svg(dir.join("open_loop_step.svg"))?;
 
     // feedback loop: thickness control of a rolling mill, screw-down 1/(s (0.2 s + 1)),
     // proportional gain K, thickness gauge Td downstream: u = r − y(t − Td)
@@ -173,11 +166,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          overshoot {:.2} %, |y_h - y_2h| <= {fine_err:.1e}",
         100.0 * (peak - 1.0)
     );
-    let mut loop_curves = vec![(
-        "exact delay".to_string(),
-        common::thin(exact.times(), 1500),
-        common::thin(exact.output(0), 1500),
-    )];
+    let mut closed = Plot::new("Rolling-mill thickness loop with gauge delay: exact vs Padé")
+        .y_label("strip thickness y(t) (per unit of the set point)")
+        .response("exact delay", &exact, Signal::Output(0));
     for n in [1usize, 2, 4, 8] {
         let r = sim.step_response(&lp.pade(n)?, 0, t_end)?;
         let err = r
@@ -187,25 +178,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0f64, f64::max);
         println!("  Padé({n}) in the loop: max |y - y_exact| = {err:.3e}");
-        loop_curves.push((
-            format!("Padé({n})"),
-            common::thin(r.times(), 1500),
-            common::thin(r.output(0), 1500),
-        ));
+        closed = closed.response(format!("Padé({n})"), &r, Signal::Output(0));
     }
-    let series: Vec<common::Series> = loop_curves
-        .iter()
-        .map(|(l, t, y)| common::Series::new(l.clone(), t, y))
-        .collect();
-    let p2 = common::plot(
-        &dir,
-        "feedback_loop_step.svg",
-        "Rolling-mill thickness loop with gauge delay: exact vs Padé",
-        "time t (s)",
-        "strip thickness y(t) (per unit of the set point)",
-        &series,
-    )?;
-    println!("\nwrote {}\nwrote {}", p1.display(), p2.display());
+    let p2 = closed
+        .difference_magnitude(0, "|y − y exact|")
+        .caption(
+            "From Padé(2) on the curves coincide to the eye (the dashed and dotted lines lie on \
+             the exact one); the panel below shows how far each is from the exact delay.",
+        )
+        .save_svg(dir.join("feedback_loop_step.svg"))?;
+    println!();
+    common::wrote(&p1);
+    common::wrote(&p2);
     println!("output folder: {}", dir.display());
     Ok(())
 }

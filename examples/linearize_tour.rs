@@ -2,8 +2,11 @@
 //! automatic differentiation next to their closed forms, the maglev equilibrium found by
 //! Newton, Taylor terms of sin, and the pendulum's linear-versus-nonlinear deviation for a few
 //! amplitudes, drawn into SVG files.
+//!
+//! Run with `cargo run --release --features plot --example linearize_tour`.
 mod common;
 
+use dynsys::format::{number, roots};
 use dynsys::linearize::{
     Unknown, check_jacobians, compare_linear, equilibrium, linearize, linearize_trajectory, taylor,
 };
@@ -11,6 +14,7 @@ use dynsys::models::maglev::Maglev;
 use dynsys::models::nonlinear_examples::{InverseSquareSystem, QuadraticSystem};
 use dynsys::models::pendulum::Pendulum;
 use dynsys::models::saturation::{SaturationParams, SaturationSystem};
+use dynsys::plot::Plot;
 use dynsys::prelude::*;
 use dynsys::sim::Zero;
 use num_dual::DualNum;
@@ -60,15 +64,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let lin = linearize(&pend, &[th, 0.0], &[0.0])?;
         let poles = lin.state_space().poles()?;
         println!(
-            "  {name}: A* = {}  a = {:+.15} (closed form -(g/l) cos theta = {:+.15}), poles {}",
+            "  {name}: A* = {}  a = {:+.15} (closed form -(g/l) cos theta = {:+.15}), poles {:.5}",
             fmt_matrix(lin.a()),
             lin.a()[(1, 0)],
             -g_over_l * th.cos(),
-            poles
-                .iter()
-                .map(|p| format!("{:.4}{:+.4}j", p.re, p.im))
-                .collect::<Vec<_>>()
-                .join(", ")
+            roots(&poles)
         );
     }
 
@@ -198,33 +198,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             big = Some(c);
         }
     }
-    let series: Vec<common::Series> = curves
-        .iter()
-        .map(|(a0, t, d)| common::Series::new(format!("theta0 = {a0} rad"), t, d))
-        .collect();
-    let p1 = common::plot(
-        &dir,
-        "pendulum_linear_deviation.svg",
-        "Pendulum: (theta_lin - theta_nl) / theta0 over one linear period",
-        "time t (s)",
-        "relative deviation (1)",
-        &series,
-    )?;
-    println!("wrote {}", p1.display());
+    let deviation = curves.iter().fold(
+        Plot::new("Pendulum: (θlin − θnl) / θ0 over one linear period")
+            .y_label("relative deviation (θlin − θnl) / θ0")
+            .caption(
+                "The linear model's relative error grows with the amplitude (about 0.3 θ0² a \
+                 period): the nonlinear pendulum swings slower, so the curves drift apart.",
+            ),
+        |p, (a0, t, d)| p.line(format!("θ0 = {a0} rad"), t, d),
+    );
+    common::wrote(&deviation.save_svg(dir.join("pendulum_linear_deviation.svg"))?);
     if let Some(c) = big {
-        let s = [
-            common::Series::new("nonlinear (4-252)", c.times(), c.nonlinear_state(0)),
-            common::Series::new("linearised at 0 (4-256)", c.times(), c.linear_state(0)),
-        ];
-        let p2 = common::plot(
-            &dir,
-            "pendulum_1rad.svg",
-            "Pendulum from rest at 1 rad: nonlinear vs linear",
-            "time t (s)",
-            "angle theta (rad)",
-            &s,
-        )?;
-        println!("wrote {}", p2.display());
+        let p2 = Plot::new("Pendulum from rest at 1 rad: nonlinear vs linear")
+            .y_label("angle θ (rad)")
+            .line("nonlinear (4-252)", c.times(), c.nonlinear_state(0))
+            .line("linearised at 0 (4-256)", c.times(), c.linear_state(0))
+            .difference(0, "θlin − θnl (rad)")
+            .save_svg(dir.join("pendulum_1rad.svg"))?;
+        common::wrote(&p2);
     }
     println!("output folder: {}", dir.display());
     Ok(())
@@ -234,7 +225,7 @@ fn fmt_matrix(m: &DMatrix<f64>) -> String {
     let rows: Vec<String> = (0..m.nrows())
         .map(|i| {
             let r: Vec<String> = (0..m.ncols())
-                .map(|j| format!("{:.6}", m[(i, j)]))
+                .map(|j| format!("{:.7}", number(m[(i, j)])))
                 .collect();
             format!("[{}]", r.join(", "))
         })

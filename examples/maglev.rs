@@ -1,11 +1,14 @@
 //! Magnetic-levitation ball (Example 4-9-4): open-loop divergence from near the equilibrium,
 //! nonlinear model (4-278 … 4-280) against its linearisation (4-285), (4-286).
 //!
-//! Run with `cargo run --release --example maglev`; `DYNSYS_FAST=1` for a short run.
+//! Run with `cargo run --release --features plot --example maglev`; writes an SVG plot into
+//! the folder it prints. `DYNSYS_FAST=1` for a short run.
 mod common;
 
+use dynsys::format::{matrix, roots};
 use dynsys::linearize::{Unknown, equilibrium, linearize};
 use dynsys::models::maglev::Maglev;
+use dynsys::plot::Plot;
 use dynsys::prelude::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -25,7 +28,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "equilibrium y0 = {x01} m: i0 = sqrt(M g y0) = {:.5} A (4-284), e0 = R i0 = {:.4} V",
         eq.current, eq.voltage
     );
-    println!("A* (4-285) = {}B* (4-286) = {}", lin.a(), lin.b());
+    println!(
+        "A* (4-285) =\n{}\nB* (4-286) =\n{}",
+        matrix(lin.a()),
+        matrix(lin.b())
+    );
     // the same by the crate's generic tools: Newton for (y', i, e) at the given y, then AD
     let free = [Unknown::State(1), Unknown::State(2), Unknown::Input(0)];
     let newton = equilibrium(&ball, &[x01, 0.0, 1.0], &[0.0], &free)?;
@@ -37,7 +44,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         newton.iterations,
         (ad.a() - lin.a()).abs().max() / lin.a().abs().max()
     );
-    println!("open-loop poles: {:?}", lin.poles()?);
+    println!("open-loop poles: {:.6}", roots(&lin.poles()?));
     println!(
         "unstable pole +sqrt(g/y0) = {lam:.4} 1/s: deviations grow e-fold every {:.2} ms",
         1e3 / lam
@@ -88,19 +95,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         curves.push((format!("nonlinear, {label}"), t_ms.clone(), y_nl));
         curves.push((format!("linearised, {label}"), t_ms, y_li));
     }
-    let series: Vec<common::Series> = curves
-        .iter()
-        .map(|(l, t, y)| common::Series::new(l.clone(), t, y))
-        .collect();
-    let path = common::plot(
-        &dir,
-        "maglev_open_loop.svg",
-        "Maglev ball, open loop at e = e0: divergence from y0 = 10 mm",
-        "time t (ms)",
-        "ball position y below the magnet (mm)",
-        &series,
-    )?;
-    println!("wrote {}", path.display());
+    let plot = curves.iter().fold(
+        Plot::new("Maglev ball, open loop at e = e0: divergence from y0 = 10 mm")
+            .x_label("time t (ms)")
+            .y_label("ball position y below the magnet (mm)")
+            .caption(
+                "Curves end where the ball reaches the magnet (y = 0) or has fallen 10 mm below \
+                 the equilibrium. The linearisation follows the nonlinear ball while the \
+                 deviation is small and misses where it is not.",
+            ),
+        |p, (label, t, y)| p.line(label.clone(), t, y),
+    );
+    common::wrote(&plot.save_svg(dir.join("maglev_open_loop.svg"))?);
     println!("output folder: {}", dir.display());
     Ok(())
 }

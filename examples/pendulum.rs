@@ -1,11 +1,14 @@
 //! Pendulum (Examples 4-9-1, 4-9-2): the nonlinear model (4-252) against its linearisation at
 //! theta = 0 (4-256) as the swing grows, and where the linear model stops matching.
 //!
-//! Run with `cargo run --release --example pendulum`; `DYNSYS_FAST=1` for a short run.
+//! Run with `cargo run --release --features plot --example pendulum`; writes SVG plots into
+//! the folder it prints. `DYNSYS_FAST=1` for a short run.
 mod common;
 
+use dynsys::format::{matrix, number, roots};
 use dynsys::linearize::linearize;
 use dynsys::models::pendulum::Pendulum;
+use dynsys::plot::Plot;
 use dynsys::prelude::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -20,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         p.params().l,
         p.params().g
     );
-    println!("linearised at theta = 0 (4-256): A* = {}", lin.a());
+    println!("linearised at theta = 0 (4-256): A* =\n{}", matrix(lin.a()));
     println!(
         "small-angle period 2 pi sqrt(l/g) = {t0:.6} s, from the poles: {:.6} s",
         2.0 * std::f64::consts::PI / lin.poles()?[0].im.abs()
@@ -32,9 +35,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (ad.a() - inverted.a()).abs().max() / inverted.a().abs().max()
     );
     println!(
-        "linearised at theta = pi (inverted): a = {:+.4} 1/s^2, poles {:?}",
-        inverted.a()[(1, 0)],
-        inverted.poles()?
+        "linearised at theta = pi (inverted): a = {:.4} 1/s^2, poles {:.4}",
+        number(inverted.a()[(1, 0)]),
+        roots(&inverted.poles()?)
     );
 
     let sim = Rk4::new(if fast { 2e-3 } else { 5e-4 })?;
@@ -58,21 +61,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             to_deg(li.state(0)),
         ));
     }
-    let series: Vec<common::Series> = curves
-        .iter()
-        .map(|(l, t, y)| common::Series::new(l.clone(), t, y))
-        .collect();
-    let path = common::plot(
-        &dir,
-        "pendulum_time_responses.svg",
-        "Pendulum released from rest: nonlinear (4-252) vs linearised (4-256)",
-        "time t (s)",
-        "angle theta (deg)",
-        &series,
-    )?;
-    println!("wrote {}", path.display());
+    let plot = curves.iter().fold(
+        Plot::new("Pendulum released from rest: nonlinear (4-252) vs linearised (4-256)")
+            .y_label("angle θ (°)")
+            .caption(
+                "At 10° the linear curve (dashed) lies on the nonlinear one; at 60° the \
+                 nonlinear swing lags a little, at 150° it is far slower and flatter-topped.",
+            ),
+        |p, (label, t, y)| p.line(label.clone(), t, y),
+    );
+    common::wrote(&plot.save_svg(dir.join("pendulum_time_responses.svg"))?);
 
-    // 2. scan the amplitude: relative gap over three small-angle periods, and the period
     let n = if fast { 30 } else { 120 };
     let (mut amp, mut gap, mut t_exact, mut t_sim, mut t_lin) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -138,32 +137,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             th.to_degrees()
         );
     }
-    let path = common::plot(
-        &dir,
-        "pendulum_period_vs_amplitude.svg",
-        "Swing period vs amplitude",
-        "amplitude theta_max (deg)",
-        "period T (s)",
-        &[
-            common::Series::new(
-                "exact, 2 pi sqrt(l/g) / AGM(1, cos(theta_max/2))",
-                &amp,
-                &t_exact,
-            ),
-            common::Series::new("RK4 of the nonlinear model", &amp, &t_sim),
-            common::Series::new("linearised model, 2 pi sqrt(l/g)", &amp, &t_lin),
-        ],
-    )?;
-    println!("wrote {}", path.display());
-    let path = common::plot(
-        &dir,
-        "pendulum_linear_gap.svg",
-        "How far the linearised pendulum drifts from the nonlinear one (three periods)",
-        "amplitude theta_max (deg)",
-        "max |theta_nl - theta_lin| / theta_max (%)",
-        &[common::Series::new("relative gap", &amp, &gap)],
-    )?;
-    println!("wrote {}", path.display());
+    let rk4_error = t_sim
+        .iter()
+        .zip(&t_exact)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let written = [
+        Plot::new("Swing period vs amplitude")
+            .x_label("amplitude θmax (°)")
+            .y_label("period T (s)")
+            .line("exact, 2π √(l/g) / AGM(1, cos(θmax/2))", &amp, &t_exact)
+            .line("RK4 of the nonlinear model", &amp, &t_sim)
+            .line("linearised model, 2π √(l/g)", &amp, &t_lin)
+            .difference_magnitude(0, "|T − T exact| (s)")
+            .caption(format!(
+                "RK4's period (from the zero crossings of the speed) is within {:.2} s of the exact \
+                 one at every amplitude; the linear model's error grows without bound as θmax → \
+                 180°.",
+                number(rk4_error)
+            ))
+            .save_svg(dir.join("pendulum_period_vs_amplitude.svg"))?,
+        Plot::new("How far the linearised pendulum drifts from the nonlinear one (three periods)")
+            .x_label("amplitude θmax (°)")
+            .y_label("max |θnl − θlin| / θmax (%)")
+            .line("relative gap", &amp, &gap)
+            .save_svg(dir.join("pendulum_linear_gap.svg"))?,
+    ];
+    for p in &written {
+        common::wrote(p);
+    }
     println!("output folder: {}", dir.display());
     Ok(())
 }

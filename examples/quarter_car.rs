@@ -4,13 +4,15 @@
 //! acceleration `a = y''` drives both models (the base acceleration is the input of (4-324)
 //! and the disturbance of (4-328)).
 //!
-//! Run with `cargo run --release --example quarter_car`; writes SVG plots into the folder it
-//! prints. `DYNSYS_FAST=1` shortens the run.
+//! Run with `cargo run --release --features plot --example quarter_car`; writes SVG plots
+//! into the folder it prints. `DYNSYS_FAST=1` shortens the run.
 mod common;
 
 use std::f64::consts::TAU;
 
+use dynsys::format::number;
 use dynsys::models::quarter_car::{ActiveQuarterCar, QuarterCar};
+use dynsys::plot::{Plot, Signal};
 use dynsys::prelude::*;
 
 const HEIGHT: f64 = 0.05; // m
@@ -91,52 +93,67 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         peak_abs(act.output(2))
     );
 
-    let t = common::thin(passive.times(), 3000);
-    let ta = common::thin(act.times(), 3000);
+    // the body height x = z + y on each run's grid
+    let body = |r: &Response| -> (Vec<f64>, Vec<f64>) {
+        let t = r.times().to_vec();
+        let x = t
+            .iter()
+            .zip(r.output(0))
+            .map(|(&t, z)| z + road(t))
+            .collect();
+        (t, x)
+    };
+    let (t, xp) = body(&passive);
+    let (ta, xa) = body(&act);
     let y: Vec<f64> = t.iter().map(|&t| road(t)).collect();
-    let zp = common::thin(z_p, 3000);
-    let za = common::thin(z_a, 3000);
-    // absolute body height x = z + y
-    let xp: Vec<f64> = zp.iter().zip(&y).map(|(z, y)| z + y).collect();
-    let ya: Vec<f64> = ta.iter().map(|&t| road(t)).collect();
-    let xa: Vec<f64> = za.iter().zip(&ya).map(|(z, y)| z + y).collect();
-    let va = common::thin(act.output(2), 3000);
-
+    let peak = |x: &[f64]| 100.0 * x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // the active car has settled by 6 s; 12 s show a whole swing of the passive one
+    let shown = 12.0f64.min(t_end);
+    let wd = car.natural_frequency() * (1.0 - car.damping_ratio().powi(2)).sqrt();
+    let passive_note = format!(
+        "The passive car is lightly damped (ζ = {:.2}): it swings on with a period of {:.3} s, \
+         e-fold every {:.3} s, past the {} s shown.",
+        number(car.damping_ratio()),
+        number(TAU / wd),
+        number(1.0 / (car.damping_ratio() * car.natural_frequency())),
+        number(shown)
+    );
     let written = [
-        common::plot(
-            &dir,
-            "deflection.svg",
-            "Quarter car over a 5 cm bump: suspension deflection z = x - y",
-            "time t (s)",
-            "deflection z (m)",
-            &[
-                common::Series::new("passive (4-324)", &t, &zp),
-                common::Series::new("active, dc motor + rack, PD (4-329)", &ta, &za),
-            ],
-        )?,
-        common::plot(
-            &dir,
-            "body.svg",
-            "Quarter car over a 5 cm bump: body height",
-            "time t (s)",
-            "height (m)",
-            &[
-                common::Series::new("road y", &t, &y),
-                common::Series::new("body x, passive", &t, &xp),
-                common::Series::new("body x, active", &ta, &xa),
-            ],
-        )?,
-        common::plot(
-            &dir,
-            "voltage.svg",
-            "Active quarter car: armature voltage Va = -(kp z + kd z')",
-            "time t (s)",
-            "voltage Va (V)",
-            &[common::Series::new("Va", &ta, &va)],
-        )?,
+        Plot::new("Quarter car over a 5 cm bump: suspension deflection z = x − y")
+            .y_label("deflection z (m)")
+            .response("passive (4-324)", &passive, Signal::Output(0))
+            .response(
+                "active, dc motor + rack, PD (4-329)",
+                &act,
+                Signal::Output(0),
+            )
+            .x_range(0.0, shown)
+            .caption(passive_note.clone())
+            .save_svg(dir.join("deflection.svg"))?,
+        Plot::new("Quarter car over a 5 cm bump: body height")
+            .y_label("height (m)")
+            .line("road y", &t, &y)
+            .line("body x, passive", &t, &xp)
+            .line("body x, active", &ta, &xa)
+            .x_range(0.0, shown)
+            .caption(format!(
+                "The active suspension acts on the deflection z = x − y: it keeps z small (peak \
+                 {:.2} cm against {:.2} cm), so its body follows the bump more closely and rises \
+                 higher ({:.2} cm against {:.2} cm), then settles within 6 s. {passive_note}",
+                number(100.0 * peak_abs(z_a)),
+                number(100.0 * peak_abs(z_p)),
+                number(peak(&xa)),
+                number(peak(&xp)),
+            ))
+            .save_svg(dir.join("body.svg"))?,
+        Plot::new("Active quarter car: armature voltage Va = −(kp z + kd z')")
+            .y_label("voltage Va (V)")
+            .response("Va", &act, Signal::Output(2))
+            .x_range(0.0, shown)
+            .save_svg(dir.join("voltage.svg"))?,
     ];
     for p in &written {
-        println!("wrote {}", p.display());
+        common::wrote(p);
     }
     println!("output folder: {}", dir.display());
     Ok(())

@@ -2,11 +2,14 @@
 //! loop acquiring the sun from a large initial error through the saturated region, compared
 //! with its linearisation at alpha = 0.
 //!
-//! Run with `cargo run --release --example sun_tracker`; `DYNSYS_FAST=1` for a short run.
+//! Run with `cargo run --release --features plot --example sun_tracker`; writes SVG plots into
+//! the folder it prints. `DYNSYS_FAST=1` for a short run.
 mod common;
 
+use dynsys::format::{complex, matrix, number};
 use dynsys::linearize::linearize;
 use dynsys::models::sun_tracker::SunTracker;
+use dynsys::plot::Plot;
 use dynsys::prelude::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -38,14 +41,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "exact AD Jacobian at alpha = 0 vs the closed form: max difference / largest entry = {:.1e}",
         (ad.a() - lin.a()).abs().max() / lin.a().abs().max()
     );
-    println!("linearised loop at alpha = 0: A = {}", lin.a());
+    println!("linearised loop at alpha = 0: A =\n{}", matrix(lin.a()));
     for info in lin.damp()? {
         println!(
-            "  pole {:.3}: w_n = {:.2} rad/s, zeta = {:.3}",
-            info.pole, info.wn, info.zeta
+            "  pole {:.5}: w_n = {:.4} rad/s, zeta = {:.3}",
+            complex(info.pole),
+            number(info.wn),
+            number(info.zeta)
         );
     }
-    println!("forward path G(s) = {}", st.forward_path());
+    println!("forward path G(s) =\n{}", st.forward_path());
 
     // 1. the characteristic of Fig. 4-82
     let n = 1201;
@@ -61,20 +66,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ib.push(1e3 * y);
         diff.push(1e3 * (x - y));
     }
-    let path = common::plot(
-        &dir,
-        "sun_tracker_discriminator.svg",
-        "Error discriminator (Fig. 4-82): cell currents vs pointing error",
-        "pointing error alpha (deg)",
-        "current (mA)",
-        &[
-            // the difference first, so the cell currents stay visible where they coincide
-            common::Series::new("i_a - i_b (to the op-amp)", &deg, &diff),
-            common::Series::new("i_a (cell A)", &deg, &ia),
-            common::Series::new("i_b (cell B)", &deg, &ib),
-        ],
-    )?;
-    println!("wrote {}", path.display());
+    common::wrote(
+        &Plot::new("Error discriminator (Fig. 4-82): cell currents vs pointing error")
+            .x_label("pointing error α (°)")
+            .y_label("current (mA)")
+            .line("ia − ib (to the op-amp)", &deg, &diff)
+            .line("ia (cell A)", &deg, &ia)
+            .line("ib (cell B)", &deg, &ib)
+            .caption(format!(
+                "Linear up to {:.3}°, saturated up to {:.3}°, falling to zero at {:.3}°, beyond \
+                 which no light reaches the cells.",
+                number(b1.atan().to_degrees()),
+                number(b2.atan().to_degrees()),
+                number(b3.atan().to_degrees())
+            ))
+            .save_svg(dir.join("sun_tracker_discriminator.svg"))?,
+    );
 
     // 2. acquisition from several initial errors (theta_r constant, vehicle at rest at 0)
     let sim = Rk4::new(if fast { 2e-4 } else { 2e-5 })?;
@@ -111,55 +118,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if a0_deg == 40.0 {
             let li = sim.forced_response(&lin, &|_t: f64| a0, &[0.0, 0.0], t_end)?;
             let lerr: Vec<f64> = li.output(1).iter().map(|a| a.to_degrees()).collect();
-            curves.push((
-                format!("linearised, {a0_deg}°"),
-                common::thin(&t_ms, 3000),
-                common::thin(&lerr, 3000),
-            ));
+            curves.push((format!("linearised, {a0_deg}°"), t_ms.clone(), lerr.clone()));
             let ea: Vec<f64> = r
                 .times()
                 .iter()
                 .zip(r.state(0).iter().zip(r.state(1)))
                 .map(|(_, (&th, &w))| st.signals(&[th, w], a0).e_a)
                 .collect();
-            volts.push((
-                format!("nonlinear, {a0_deg}°"),
-                common::thin(&t_ms, 3000),
-                common::thin(&ea, 3000),
-            ));
+            volts.push((format!("nonlinear, {a0_deg}°"), t_ms.clone(), ea.clone()));
         }
-        curves.push((
-            format!("nonlinear, {a0_deg}°"),
-            common::thin(&t_ms, 3000),
-            common::thin(&err, 3000),
-        ));
+        curves.push((format!("nonlinear, {a0_deg}°"), t_ms.clone(), err.clone()));
     }
-    let series: Vec<common::Series> = curves
-        .iter()
-        .map(|(l, t, y)| common::Series::new(l.clone(), t, y))
-        .collect();
-    let path = common::plot(
-        &dir,
-        "sun_tracker_acquisition.svg",
-        "Sun tracker acquiring the sun: pointing error alpha(t)",
-        "time t (ms)",
-        "pointing error alpha (deg)",
-        &series,
-    )?;
-    println!("wrote {}", path.display());
-    let series: Vec<common::Series> = volts
-        .iter()
-        .map(|(l, t, y)| common::Series::new(l.clone(), t, y))
-        .collect();
-    let path = common::plot(
-        &dir,
-        "sun_tracker_motor_voltage.svg",
-        "Motor voltage e_a while acquiring from 40° (saturated discriminator)",
-        "time t (ms)",
-        "motor voltage e_a (V)",
-        &series,
-    )?;
-    println!("wrote {}", path.display());
+    let acquisition = curves.iter().fold(
+        Plot::new("Sun tracker acquiring the sun: pointing error α(t)")
+            .x_label("time t (ms)")
+            .y_label("pointing error α (°)")
+            .caption(
+                "From 50° the cells see no light and the tracker never moves; from 20° to 45° the \
+                 saturated discriminator limits the motor voltage, so the error falls at a \
+                 limited rate. The linearised loop (from 40°) knows no saturation.",
+            ),
+        |p, (label, t, y)| p.line(label.clone(), t, y),
+    );
+    common::wrote(&acquisition.save_svg(dir.join("sun_tracker_acquisition.svg"))?);
+    let voltage = volts.iter().fold(
+        Plot::new("Motor voltage ea while acquiring from 40° (saturated discriminator)")
+            .x_label("time t (ms)")
+            .y_label("motor voltage ea (V)"),
+        |p, (label, t, y)| p.line(label.clone(), t, y),
+    );
+    common::wrote(&voltage.save_svg(dir.join("sun_tracker_motor_voltage.svg"))?);
     println!("output folder: {}", dir.display());
     Ok(())
 }

@@ -53,7 +53,7 @@ struct Series {
 ///     .y_label("speed ωm (rad/s)")
 ///     .response("ea = 1 V", &one, Signal::Output(0))
 ///     .response("ea = 0.5 V", &half, Signal::Output(0))
-///     .difference(0, "Δωm (rad/s)")
+///     .difference(0, "ωm(0.5 V) − ωm(1 V) (rad/s)")
 ///     .caption("Half the voltage, half the speed: the motor is linear.")
 ///     .to_svg()?;
 /// assert!(svg.contains("ea = 0.5 V") && svg.contains("speed ωm (rad/s)"));
@@ -246,7 +246,8 @@ impl Plot {
     }
 
     /// A second panel below: every curve minus curve `reference` (0 for the first added),
-    /// interpolated linearly at the curve's x values; `y_label` describes it with its unit.
+    /// interpolated linearly at the curve's x values; `y_label` describes it with its unit
+    /// (`ωm − ωm,full (rad/s)`).
     pub fn difference(mut self, reference: usize, y_label: impl Into<String>) -> Plot {
         self.difference = Some((reference, y_label.into(), false));
         self
@@ -319,11 +320,7 @@ impl Plot {
             let mut below = Panel::new(
                 self.x.clone(),
                 Axis::new(
-                    if *magnitude {
-                        format!("{label}, |minus {}|", self.series[*reference].label)
-                    } else {
-                        format!("{label}, minus {}", self.series[*reference].label)
-                    },
+                    label.clone(),
                     if *magnitude {
                         Scale::Log
                     } else {

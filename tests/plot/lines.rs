@@ -89,14 +89,10 @@ fn the_difference_panel_shows_each_curve_minus_the_reference() {
         .y_label("ωm (rad/s)")
         .response("full", &full, Signal::Output(0))
         .response("half", &half, Signal::Output(0))
-        .difference(0, "Δωm (rad/s)")
+        .difference(0, "ωm − ωm,full (rad/s)")
         .to_svg()
         .unwrap();
-    assert!(
-        has_text(&svg, "Δωm (rad/s), minus full"),
-        "{:?}",
-        texts(&svg)
-    );
+    assert!(has_text(&svg, "ωm − ωm,full (rad/s)"), "{:?}", texts(&svg));
     // the second series appears in two panels: more polylines than in the plain plot
     let plain = Plot::new("difference")
         .response("full", &full, Signal::Output(0))
@@ -107,10 +103,10 @@ fn the_difference_panel_shows_each_curve_minus_the_reference() {
     let log = Plot::new("magnitude")
         .response("full", &full, Signal::Output(0))
         .response("half", &half, Signal::Output(0))
-        .difference_magnitude(0, "|Δωm| (rad/s)")
+        .difference_magnitude(0, "|ωm − ωm,full| (rad/s)")
         .to_svg()
         .unwrap();
-    assert!(has_text(&log, "|Δωm| (rad/s), |minus full|"));
+    assert!(has_text(&log, "|ωm − ωm,full| (rad/s)"));
 }
 
 #[test]
