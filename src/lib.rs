@@ -8,6 +8,10 @@
 //! python-control and scipy). Time is in seconds and units are SI unless a model says otherwise.
 //! Equation numbers like (4-208) refer to the source chapter, "modelling of dynamic systems".
 //!
+//! Coming from python-control or MATLAB? [`guide`] maps their functions to dynsys's, function by
+//! function, with the conventions that differ. Numbers print as people write them
+//! ([`format`](mod@crate::format)); plots are SVG files (feature `plot`, [`plot`](mod@crate::plot) when enabled).
+//!
 //! ## Map: chapter topic → module
 //! | topic | module |
 //! |---|---|
@@ -89,6 +93,7 @@ mod conversions;
 pub mod delay;
 pub mod error;
 pub mod format;
+pub mod guide;
 mod interconnect;
 mod linalg;
 pub mod linearize;

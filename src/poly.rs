@@ -419,7 +419,7 @@ impl fmt::Display for PolyDisplay<'_> {
 }
 
 /// In `s`, highest power first, zero terms left out, numbers by the crate's rule
-/// ([`dynsys::format`](crate::format)): the fewest digits that give the coefficient back to
+/// ([`dynsys::format`](mod@crate::format)): the fewest digits that give the coefficient back to
 /// 15 significant digits, exponent form below `1e-4` and from `1e6`; `{:.4}` shows 4
 /// significant digits, `{:#}` the exact round trip.
 ///

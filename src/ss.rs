@@ -458,7 +458,7 @@ impl StateSpace {
 }
 
 /// The four matrices as aligned blocks (`A = [ … ]`, each column right-aligned), numbers by
-/// the crate's rule ([`dynsys::format`](crate::format): `{:.4}` shows 4 significant digits);
+/// the crate's rule ([`dynsys::format`](mod@crate::format): `{:.4}` shows 4 significant digits);
 /// a model without states shows `D` alone.
 ///
 /// ```

@@ -204,7 +204,7 @@ impl Response {
 
 /// A summary: the number of samples and the time span, then one aligned line per state and
 /// output with its initial, final, least and greatest value. Numbers by the crate's rule
-/// ([`dynsys::format`](crate::format): `{:.4}` shows 4 significant digits). The samples
+/// ([`dynsys::format`](mod@crate::format): `{:.4}` shows 4 significant digits). The samples
 /// themselves are in [`times`](Response::times), [`state`](Response::state),
 /// [`output`](Response::output) and [`write_csv`](Response::write_csv).
 ///

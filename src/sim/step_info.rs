@@ -253,7 +253,7 @@ impl StepInfo {
 /// not show says so instead of `NaN` (`not reached` for a rise level never crossed and for
 /// the settling extremes, taken after the rise; `not settled` when the last sample is still
 /// outside the band). Numbers by the crate's rule
-/// ([`dynsys::format`](crate::format): `{:.4}` shows 4 significant digits).
+/// ([`dynsys::format`](mod@crate::format): `{:.4}` shows 4 significant digits).
 ///
 /// ```
 /// use dynsys::sim::{StepInfo, StepInfoOptions};
