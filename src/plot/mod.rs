@@ -26,6 +26,7 @@
 
 mod axis;
 mod bode;
+mod draw;
 mod geometry;
 mod line;
 mod locus;

@@ -6,69 +6,18 @@
 //! area, so that the legend can be placed where no curve and no mark passes — tried at the
 //! corners and edge midpoints of the first panel, else outside, right of the panels.
 
-use std::ops::Range;
-
-use plotters::coord::Shift;
-use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
-use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::{Axis, Ticks, ticks};
+use super::draw::{
+    Area, CAPTION_PX, FONT, Keyed, LABEL_PX, LEGEND_GAP_PX, LEGEND_LINE_PX, LEGEND_PX,
+    LEGEND_SAMPLE_PX, TITLE_PX, draw_error, draw_legend, marker, marker_box, px, stroke,
+    text_width, thin, wrap,
+};
 use super::geometry::{Rect, along, clip_polyline, finite_runs};
-use super::style::{Colour, Dash, LineStyle, MARKER_SIZE, MARKER_SPACING, Marker};
-use crate::error::{Error, Result};
-
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
-
-const FONT: &str = "sans-serif";
-const TITLE_PX: u32 = 20;
-const LABEL_PX: u32 = 14;
-const LEGEND_PX: u32 = 14;
-const CAPTION_PX: u32 = 14;
-/// Average width of a character of the sans-serif font, as a fraction of its size (for
-/// laying out legends and captions: SVG has no text metrics).
-const CHAR_WIDTH: f64 = 0.56;
-const LEGEND_LINE_PX: i32 = 20;
-const LEGEND_SAMPLE_PX: i32 = 40;
-/// Gap kept between the legend and any curve, and between the legend and the frame.
-const LEGEND_GAP_PX: f64 = 6.0;
-
-/// An axis for plotters: a linear map of `lo ..= hi` (plotting coordinates) with the ticks
-/// of [`super::axis`] as bold and light grid lines.
-struct Keyed {
-    lo: f64,
-    hi: f64,
-    ticks: Ticks,
-}
-
-impl Keyed {
-    /// The pixel of `v` between the pixel ends `limit` (as [`Ranged::map`], unrounded).
-    fn pixel(&self, v: f64, limit: (f64, f64)) -> f64 {
-        limit.0 + (v - self.lo) / (self.hi - self.lo) * (limit.1 - limit.0)
-    }
-}
-
-impl Ranged for Keyed {
-    type FormatOption = DefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
-        self.pixel(*v, (limit.0 as f64, limit.1 as f64)).round() as i32
-    }
-
-    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
-        if hint.weight().allow_light_points() {
-            self.ticks.light.clone()
-        } else {
-            self.ticks.positions()
-        }
-    }
-
-    fn range(&self) -> Range<f64> {
-        self.lo..self.hi
-    }
-}
+use super::style::{Colour, Dash, LineStyle, MARKER_SPACING, Marker};
+use crate::error::Result;
 
 /// A curve of a panel.
 #[derive(Debug, Clone, PartialEq)]
@@ -167,37 +116,6 @@ pub(crate) struct Figure {
     pub caption: Option<String>,
     pub size: (u32, u32),
     pub panels: Vec<Panel>,
-}
-
-fn draw_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> Error {
-    Error::Io {
-        path: "SVG".into(),
-        reason: format!("drawing failed: {e}"),
-    }
-}
-
-fn text_width(text: &str, px: u32) -> f64 {
-    text.chars().count() as f64 * CHAR_WIDTH * px as f64
-}
-
-/// Lines of at most `width` pixels of text.
-fn wrap(text: &str, width: f64, px: u32) -> Vec<String> {
-    let max = ((width / (CHAR_WIDTH * px as f64)) as usize).max(10);
-    let mut lines = Vec::new();
-    for para in text.lines() {
-        let mut line = String::new();
-        for word in para.split_whitespace() {
-            if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > max {
-                lines.push(std::mem::take(&mut line));
-            }
-            if !line.is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
-        }
-        lines.push(line);
-    }
-    lines
 }
 
 /// Where the curves, markers and marks of a panel went, in pixels (the legend avoids them).
@@ -352,78 +270,6 @@ fn free_place(drawn: &Drawn, w: f64, h: f64) -> Option<(f64, f64)> {
                 .iter()
                 .any(|b| b.x0 <= r.x1 && b.x1 >= r.x0 && b.y0 <= r.y1 && b.y1 >= r.y0)
     })
-}
-
-fn rgb(c: Colour) -> RGBColor {
-    c.rgb()
-}
-
-fn px(p: (f64, f64)) -> (i32, i32) {
-    (p.0.round() as i32, p.1.round() as i32)
-}
-
-/// Draws a polyline (pixels) in a style's colour, width and dash pattern.
-fn stroke(root: &Area, line: &[(f64, f64)], style: &LineStyle) -> Result<()> {
-    if line.len() < 2 || style.dash == Dash::None {
-        return Ok(());
-    }
-    let shape: ShapeStyle = rgb(style.colour).stroke_width(style.width.round().max(1.0) as u32);
-    let pts: Vec<(i32, i32)> = line.iter().map(|&p| px(p)).collect();
-    match style.dash.pattern() {
-        None => root.draw(&PathElement::new(pts, shape)),
-        Some((on, off)) => root.draw(&DashedPathElement::new(pts, on as i32, off as i32, shape)),
-    }
-    .map_err(draw_error)
-}
-
-/// Draws a marker centred at `at` (pixels).
-fn marker(root: &Area, at: (f64, f64), m: Marker, colour: Colour, angle: f64) -> Result<()> {
-    let (x, y) = px(at);
-    let s = MARKER_SIZE;
-    let c = rgb(colour);
-    let line = c.stroke_width(2);
-    match m {
-        Marker::Circle => root.draw(&Circle::new((x, y), s, line)),
-        Marker::Square => root.draw(&Rectangle::new([(x - s, y - s), (x + s, y + s)], line)),
-        Marker::Triangle => {
-            let _ = angle;
-            let pts = vec![(x, y - s - 1), (x - s - 1, y + s), (x + s + 1, y + s)];
-            root.draw(&Polygon::new(pts, c.filled()))
-        }
-        Marker::Cross => {
-            root.draw(&PathElement::new(
-                vec![(x - s, y - s), (x + s, y + s)],
-                line,
-            ))
-            .map_err(draw_error)?;
-            root.draw(&PathElement::new(
-                vec![(x - s, y + s), (x + s, y - s)],
-                line,
-            ))
-        }
-        Marker::Plus => {
-            root.draw(&PathElement::new(
-                vec![(x - s - 1, y), (x + s + 1, y)],
-                line,
-            ))
-            .map_err(draw_error)?;
-            root.draw(&PathElement::new(
-                vec![(x, y - s - 1), (x, y + s + 1)],
-                line,
-            ))
-        }
-    }
-    .map_err(draw_error)
-}
-
-fn marker_box(at: (f64, f64)) -> Rect {
-    let s = MARKER_SIZE as f64 + 1.0;
-    Rect {
-        x0: at.0 - s,
-        x1: at.0 + s,
-        y0: at.1 - s,
-        y1: at.1 + s,
-    }
 }
 
 fn note(root: &Area, text: &str, at: (f64, f64), pos: Pos, drawn: &mut Drawn) -> Result<()> {
@@ -582,8 +428,8 @@ fn draw_panel(
                     } else {
                         along(&line, spacing, curve.marker_phase * spacing)
                     };
-                    for (at, angle) in spots {
-                        marker(root, at, m, curve.style.colour, angle)?;
+                    for (at, _direction) in spots {
+                        marker(root, at, m, curve.style.colour)?;
                         drawn.boxes.push(marker_box(at));
                     }
                 }
@@ -592,25 +438,6 @@ fn draw_panel(
         }
     }
     Ok(drawn)
-}
-
-/// Drops points less than half a pixel from the last one kept (keeps the last point).
-fn thin(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
-    let mut out: Vec<(f64, f64)> = Vec::new();
-    let mut pending = None;
-    for p in points {
-        match out.last() {
-            Some(q) if (p.0 - q.0).abs() < 0.5 && (p.1 - q.1).abs() < 0.5 => pending = Some(p),
-            _ => {
-                out.push(p);
-                pending = None;
-            }
-        }
-    }
-    if let Some(p) = pending {
-        out.push(p);
-    }
-    out
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -675,7 +502,7 @@ fn draw_mark(
                 return Ok(());
             }
             let q = to_px(p);
-            marker(root, q, *mk, *colour, 0.0)?;
+            marker(root, q, *mk, *colour)?;
             drawn.boxes.push(marker_box(q));
             let right = q.0 + 8.0 + text_width(text, LABEL_PX) < a.x1;
             let (at, h) = if right {
@@ -717,50 +544,6 @@ fn draw_mark(
             Ok(())
         }
     }
-}
-
-/// The legend box with its top-left corner at `at` (pixels): a sample of each style (line,
-/// dash pattern and marker) and its label.
-fn draw_legend(
-    root: &Area,
-    at: (f64, f64),
-    (w, h): (f64, f64),
-    entries: &[(String, LineStyle)],
-) -> Result<()> {
-    let (x, y) = px(at);
-    let (w, h) = (w.round() as i32, h.round() as i32);
-    root.draw(&Rectangle::new([(x, y), (x + w, y + h)], WHITE.filled()))
-        .map_err(draw_error)?;
-    root.draw(&Rectangle::new(
-        [(x, y), (x + w, y + h)],
-        RGBColor(150, 150, 150).stroke_width(1),
-    ))
-    .map_err(draw_error)?;
-    for (i, (label, style)) in entries.iter().enumerate() {
-        let cy = y + 5 + LEGEND_LINE_PX / 2 + i as i32 * LEGEND_LINE_PX;
-        let (sx0, sx1) = (x + 8, x + 8 + LEGEND_SAMPLE_PX);
-        stroke(
-            root,
-            &[(sx0 as f64, cy as f64), (sx1 as f64, cy as f64)],
-            style,
-        )?;
-        if let Some(m) = style.marker {
-            marker(
-                root,
-                ((sx0 + sx1) as f64 / 2.0, cy as f64),
-                m,
-                style.colour,
-                0.0,
-            )?;
-        }
-        let font = (FONT, LEGEND_PX)
-            .into_font()
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        root.draw(&Text::new(label.clone(), (sx1 + 8, cy), font))
-            .map_err(draw_error)?;
-    }
-    Ok(())
 }
 
 #[cfg(test)]
