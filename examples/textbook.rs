@@ -12,6 +12,7 @@
 //! linearisation, equilibrium search or RK4.
 
 use dynsys::Result;
+use dynsys::format::number;
 use dynsys::linearize::{Unknown, equilibrium, linearize};
 use dynsys::models::dc_motor::{DcMotor, DcMotorParams};
 use dynsys::models::fin_servo::{FinServo, FinServoParams};
@@ -472,12 +473,12 @@ fn main() -> Result<()> {
             }
         };
         println!(
-            "{:<7} {:<42} {:>13.6e} {:>13.6e} {:>9.2e}  {}",
+            "{:<7} {:<42} {:>13.7} {:>13.7} {:>9.2}  {}",
             r.eq,
             r.what,
-            r.book,
-            r.got,
-            rel,
+            number(r.book),
+            number(r.got),
+            number(rel),
             mark.trim_end()
         );
     }
