@@ -8,17 +8,18 @@ use super::geometry::interpolate;
 use super::line::{SIZE_TWO_PANELS, write_svg};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle};
-use crate::analysis::Bode;
+use crate::analysis::logspace;
 use crate::error::{Error, Result};
 use crate::format::number;
+use crate::freq::{Bode, FrequencyDomain, Margins, bode, frequency_grid, stability_margins};
 use crate::tf::TransferFunction;
 
 /// Stability margins to mark on a Bode plot, as python-control's `stability_margins` returns
 /// them: gain margin as a ratio, phase margin in degrees, and their frequencies. A figure
 /// that is not finite is not drawn (no crossover: an infinite margin).
 ///
-/// Fill it from the frequency-analysis functions' margins when those exist, or from your own
-/// numbers.
+/// Made from [`freq::stability_margins`](crate::freq::stability_margins) (`From<&Margins>`:
+/// [`BodePlot::margins`] takes either), or from your own numbers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MarginMarks {
     /// Gain margin `1 / |L(jω_pc)|` (a ratio; drawn in dB).
@@ -31,22 +32,42 @@ pub struct MarginMarks {
     pub gain_crossover: f64,
 }
 
-/// A Bode plot: `20 log10 |G(jω)|` above, `arg G(jω)` (unwrapped, degrees) below, over a
-/// logarithmic ω; each system in its own style ([`LineStyle::nth`]), a legend where it
-/// covers no data, and margins marked with [`margins`](BodePlot::margins).
+impl From<&Margins> for MarginMarks {
+    /// The summary margins (the gain margin closest to 0 dB, the smallest phase margin).
+    fn from(m: &Margins) -> MarginMarks {
+        MarginMarks {
+            gain_margin: m.gain_margin,
+            phase_margin: m.phase_margin,
+            phase_crossover: m.phase_crossover,
+            gain_crossover: m.gain_crossover,
+        }
+    }
+}
+
+impl From<Margins> for MarginMarks {
+    fn from(m: Margins) -> MarginMarks {
+        MarginMarks::from(&m)
+    }
+}
+
+/// A Bode plot (python-control `bode_plot`, MATLAB `bode` / `margin`): `20 log10 |G(jω)|`
+/// above, `arg G(jω)` (degrees, continuous from `ω → 0+` as [`freq::bode`](crate::freq::bode)
+/// computes it) below, over a logarithmic ω; each system in its own style
+/// ([`LineStyle::nth`]), a legend where it covers no data, and margins marked with
+/// [`margins`](BodePlot::margins).
 ///
 /// ```
 /// use dynsys::prelude::*;
-/// use dynsys::plot::{BodePlot, MarginMarks};
+/// use dynsys::freq::stability_margins;
+/// use dynsys::plot::BodePlot;
 /// // fin servo loop with La neglected, K = 1 (4-S-2): 4500 / (s (s + 361.2))
 /// let l = TransferFunction::new(&[4500.0], &[1.0, 361.2, 0.0])?;
-/// let w = logspace(0.0, 4.0, 400);
-/// let wgc = 12.2;  // |L(j wgc)| = 1, about
-/// let pm = 180.0 + l.eval(Complex64::new(0.0, wgc)).arg().to_degrees();
+/// // |L(jω)| = 1 at ω² = (√(361.2⁴ + 4·4500²) − 361.2²)/2, ω = 12.45 rad/s:
+/// // PM = 90° − atan(ω / 361.2) = 88.03°, and no phase crossover
+/// let m = stability_margins(&l)?;
 /// let svg = BodePlot::new("fin servo loop, K = 1")
-///     .transfer_function("L(s)", &l, &w)
-///     .margins(MarginMarks { gain_margin: f64::INFINITY, phase_margin: pm,
-///         phase_crossover: f64::NAN, gain_crossover: wgc })
+///     .system("L(s)", &l)                      // on freq::frequency_grid
+///     .margins(&m)
 ///     .to_svg()?;
 /// assert!(svg.contains("L(s)") && svg.contains("PM = 88"));
 /// # Ok::<(), dynsys::Error>(())
@@ -74,8 +95,8 @@ impl BodePlot {
         }
     }
 
-    /// Adds a system's Bode data ([`TransferFunction::bode`],
-    /// [`bode_from_response`](crate::analysis::bode_from_response)).
+    /// Adds a system's Bode data ([`freq::bode`](crate::freq::bode),
+    /// [`TransferFunction::bode`], [`Bode::from_response`] for measured samples).
     pub fn add(mut self, label: impl Into<String>, bode: &Bode) -> BodePlot {
         let label = label.into();
         let n = bode.w.len();
@@ -98,13 +119,86 @@ impl BodePlot {
         g: &TransferFunction,
         w: &[f64],
     ) -> BodePlot {
-        self.add(label, &g.bode(w))
+        self.system_on(label, g, w)
     }
 
-    /// Marks the margins of the system added last: the gain margin as a segment from the
-    /// magnitude at `ω_pc` up to 0 dB, the phase margin as a segment from −180° (on the
-    /// phase curve's branch) to the phase at `ω_gc`, each with its value.
-    pub fn margins(mut self, m: MarginMarks) -> BodePlot {
+    /// Adds a SISO model (a [`TransferFunction`], a one-by-one
+    /// [`StateSpace`](crate::StateSpace), a [`DelayedSystem`](crate::delay::DelayedSystem) with its
+    /// exact delays) on the grid [`freq::frequency_grid`](crate::freq::frequency_grid) picks
+    /// for it (every pole and zero resolved).
+    ///
+    /// The grid is widened, at its density, to a decade beyond the loop's gain and phase
+    /// crossovers ([`freq::stability_margins`](crate::freq::stability_margins)) so that
+    /// [`margins`](BodePlot::margins) can mark them.
+    pub fn system<M: FrequencyDomain + ?Sized>(
+        self,
+        label: impl Into<String>,
+        sys: &M,
+    ) -> BodePlot {
+        let mut w = match frequency_grid(sys) {
+            Ok(w) => w,
+            Err(e) => return self.fail(e),
+        };
+        if let (Ok(m), Some(&lo), Some(&hi)) = (stability_margins(sys), w.first(), w.last()) {
+            let crossings = [m.gain_crossover, m.phase_crossover];
+            let finite = crossings.iter().filter(|w| w.is_finite() && **w > 0.0);
+            let want_lo = finite.clone().fold(lo, |a, &w| a.min(w / 10.0));
+            let want_hi = finite.fold(hi, |a, &w| a.max(w * 10.0));
+            // points per decade of the automatic grid
+            let density = (w.len().max(2) - 1) as f64 / (hi / lo).log10().max(1e-3);
+            let points = |a: f64, b: f64| ((b / a).log10() * density).ceil() as usize;
+            if want_lo < lo {
+                let mut below = logspace(want_lo.log10(), lo.log10(), points(want_lo, lo) + 1);
+                below.pop();
+                below.extend_from_slice(&w);
+                w = below;
+            }
+            if want_hi > hi {
+                let above = logspace(hi.log10(), want_hi.log10(), points(hi, want_hi) + 1);
+                w.extend(above.into_iter().skip(1));
+            }
+        }
+        self.system_on(label, sys, &w)
+    }
+
+    /// Adds a SISO model at the frequencies `w` (rad/s).
+    pub fn system_on<M: FrequencyDomain + ?Sized>(
+        self,
+        label: impl Into<String>,
+        sys: &M,
+        w: &[f64],
+    ) -> BodePlot {
+        let label = label.into();
+        match bode(sys, w) {
+            Ok(b) if (b.n_outputs(), b.n_inputs()) != (1, 1) => {
+                self.fail(Error::DimensionMismatch {
+                    what: format!(
+                        "Bode plot of `{label}` (one input and one output: pick a channel)"
+                    ),
+                    expected: (1, 1),
+                    found: (b.n_outputs(), b.n_inputs()),
+                })
+            }
+            Ok(b) => match b.channel(0, 0) {
+                Ok(ch) => self.add(label, ch),
+                Err(e) => self.fail(e),
+            },
+            Err(e) => self.fail(e),
+        }
+    }
+
+    fn fail(mut self, e: Error) -> BodePlot {
+        self.error.get_or_insert(e);
+        self
+    }
+
+    /// Marks the margins of the system added last (from
+    /// [`freq::stability_margins`](crate::freq::stability_margins) or a [`MarginMarks`]): the
+    /// gain margin as a segment from the magnitude at `ω_pc` up to 0 dB, the phase margin as a
+    /// segment from −180° (on the phase curve's branch) to the phase at `ω_gc`, each with its
+    /// value.
+    pub fn margins(mut self, m: impl Into<MarginMarks>) -> BodePlot {
+        let m = m.into();
         match self.systems.len() {
             0 => {
                 self.error.get_or_insert(Error::Invalid {

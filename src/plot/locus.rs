@@ -1,22 +1,22 @@
 //! [`RootLocusPlot`]: the closed-loop poles of `1 + K L(s) = 0` as the gain K runs, branch by
-//! branch, with the open-loop poles (×) and zeros (○) and chosen gains marked.
+//! branch, with the open-loop poles (×) and zeros (○), the breakaway points and the critical
+//! gains (crossings of the imaginary axis) marked, and chosen gains marked.
 //!
-//! The plot takes branches from elsewhere ([`RootLocusPlot::branches`]) or computes them on a
-//! gain grid of your choice ([`RootLocusPlot::transfer_function`]): the roots of
-//! `den + K num` at each gain, each root joined to the nearest end of a branch (greedy
-//! nearest matching, closest pairs first). The grid decides the resolution; an adaptive grid,
-//! breakaway points and asymptotes are frequency-analysis work, not the plot's.
+//! The branches are [`freq::root_locus`](crate::freq::root_locus)'s (an adaptive gain grid,
+//! each branch continuous), or given ([`RootLocusPlot::branches`]).
 
 use std::path::{Path, PathBuf};
 
 use num_complex::Complex64;
 
 use super::axis::{Axis, Scale};
-use super::line::{SIZE, write_svg};
+use super::line::{SIZE, check_range, write_svg};
 use super::pzmap::{axes, view};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle, Marker};
 use crate::error::{Error, Result};
+use crate::format::number;
+use crate::freq::{FrequencyDomain, RootLocus, closed_loop_poles, root_locus};
 use crate::tf::TransferFunction;
 
 /// The view spans the open-loop poles and zeros and the marked poles, and the branches
@@ -35,58 +35,32 @@ struct Locus {
     loop_tf: Option<TransferFunction>,
     /// Closed-loop poles at chosen gains, with a note.
     marks: Vec<(Vec<Complex64>, String)>,
+    /// Points the locus analysis found, with their gains: breakaway points, axis crossings.
+    special: Vec<(Complex64, String)>,
 }
 
-/// The closed-loop poles `den + k num = 0`.
-fn closed_loop_poles(l: &TransferFunction, k: f64) -> Result<Vec<Complex64>> {
-    (l.den() + &l.num().scale(k)).roots()
-}
-
-/// Orders `next` so that `next[i]` continues the branch ending at `prev[i]`: closest pairs
-/// first.
-fn track(prev: &[Complex64], next: &[Complex64]) -> Vec<Complex64> {
-    let mut pairs: Vec<(f64, usize, usize)> = prev
-        .iter()
-        .enumerate()
-        .flat_map(|(i, p)| {
-            next.iter()
-                .enumerate()
-                .map(move |(j, q)| ((p - q).norm(), i, j))
-        })
-        .collect();
-    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out = vec![Complex64::new(f64::NAN, f64::NAN); prev.len()];
-    let (mut used_i, mut used_j) = (vec![false; prev.len()], vec![false; next.len()]);
-    for (_, i, j) in pairs {
-        if !used_i[i] && !used_j[j] {
-            out[i] = next[j];
-            used_i[i] = true;
-            used_j[j] = true;
-        }
-    }
-    out
-}
-
-/// A root-locus plot (python-control's `root_locus_plot`): each branch a line in the
-/// locus's style, the open-loop poles `×` and zeros `○`, marked gains as squares with notes.
+/// A root-locus plot (python-control's `root_locus_plot`, MATLAB `rlocus`): each branch a
+/// line in the locus's style, the open-loop poles `×` and zeros `○`, breakaway points and
+/// axis crossings as triangles with their gains, marked gains as squares with notes.
 ///
 /// ```
 /// use dynsys::prelude::*;
 /// use dynsys::plot::RootLocusPlot;
 /// // L(s) = 1 / (s (s + 2)): the branches meet at -1 (K = 1) and leave the real axis
 /// let l = TransferFunction::new(&[1.0], &[1.0, 2.0, 0.0])?;
-/// let gains: Vec<f64> = (0..=200).map(|k| k as f64 * 0.05).collect();
 /// let svg = RootLocusPlot::new("root locus")
-///     .transfer_function("L", &l, &gains)
-///     .mark_gain(1.0, "K = 1: double pole")
+///     .system("L", &l)
+///     .mark_gain(5.0, "K = 5")
 ///     .to_svg()?;
-/// assert!(svg.contains("K = 1: double pole"));
+/// assert!(svg.contains("K = 1") && svg.contains("K = 5"));
 /// # Ok::<(), dynsys::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct RootLocusPlot {
     title: String,
     loci: Vec<Locus>,
+    x_range: Option<(f64, f64)>,
+    y_range: Option<(f64, f64)>,
     caption: Option<String>,
     size: Option<(u32, u32)>,
     error: Option<Error>,
@@ -98,6 +72,8 @@ impl RootLocusPlot {
         RootLocusPlot {
             title: title.into(),
             loci: Vec::new(),
+            x_range: None,
+            y_range: None,
             caption: None,
             size: None,
             error: None,
@@ -109,58 +85,65 @@ impl RootLocusPlot {
         self
     }
 
-    /// Adds the locus of the loop `l` (closed loop `1 + K l = 0`) over the gains given
-    /// (finite, not negative, in the order to draw).
+    /// Adds the root locus of the SISO loop `l` (closed loop `1 + K l = 0`) as
+    /// [`freq::root_locus`](crate::freq::root_locus) computes it: branches, open-loop poles and
+    /// zeros, breakaway points and the critical gains where branches cross the imaginary axis.
+    pub fn system<M: FrequencyDomain + ?Sized>(
+        self,
+        label: impl Into<String>,
+        l: &M,
+    ) -> RootLocusPlot {
+        let rl = match root_locus(l) {
+            Ok(rl) => rl,
+            Err(e) => return self.fail(e),
+        };
+        let loop_tf = l
+            .freq_model()
+            .and_then(|m| m.siso("root locus plot"))
+            .ok()
+            .and_then(|ch| ch.rational().cloned());
+        let mut me = self.locus(label, &rl);
+        if let Some(locus) = me.loci.last_mut() {
+            locus.loop_tf = loop_tf;
+        }
+        me
+    }
+
+    /// Adds a transfer function's root locus (as [`system`](RootLocusPlot::system)).
     pub fn transfer_function(
         self,
         label: impl Into<String>,
         l: &TransferFunction,
-        gains: &[f64],
     ) -> RootLocusPlot {
-        if let Some((index, &value)) = gains
+        self.system(label, l)
+    }
+
+    /// Adds a root locus computed by [`freq::root_locus`](crate::freq::root_locus) (gains can be
+    /// marked on it only when added with [`system`](RootLocusPlot::system)).
+    pub fn locus(mut self, label: impl Into<String>, rl: &RootLocus) -> RootLocusPlot {
+        let branches = (0..rl.n_branches()).map(|b| rl.branch(b)).collect();
+        let mut special: Vec<(Complex64, String)> = rl
+            .breakaway
             .iter()
-            .enumerate()
-            .find(|(_, k)| !(k.is_finite() && **k >= 0.0))
-        {
-            return self.fail(Error::InvalidParameter {
-                name: format!("gain {index} of the root locus"),
-                value,
-                reason: "must be finite and not negative".into(),
-            });
-        }
-        let (poles, zeros) = match (l.poles(), l.zeros()) {
-            (Ok(p), Ok(z)) => (p, z),
-            (Err(e), _) | (_, Err(e)) => return self.fail(e),
-        };
-        let mut branches: Vec<Vec<Complex64>> = Vec::new();
-        let mut last: Option<Vec<Complex64>> = None;
-        for &k in gains {
-            let r = match closed_loop_poles(l, k) {
-                Ok(r) => r,
-                Err(e) => return self.fail(e),
-            };
-            let r = match &last {
-                Some(prev) if prev.len() == r.len() => track(prev, &r),
-                _ => r,
-            };
-            if branches.len() != r.len() {
-                branches = vec![Vec::new(); r.len()];
+            .map(|b| (b.s, format!("K = {:.4}", number(b.gain))))
+            .collect();
+        for c in &rl.crossings {
+            let text = format!("K = {:.4} (axis)", number(c.gain));
+            special.push((Complex64::new(0.0, c.w), text.clone()));
+            if c.w != 0.0 {
+                special.push((Complex64::new(0.0, -c.w), String::new()));
             }
-            for (b, z) in branches.iter_mut().zip(&r) {
-                b.push(*z);
-            }
-            last = Some(r);
         }
-        let mut me = self;
-        me.loci.push(Locus {
+        self.loci.push(Locus {
             label: label.into(),
             branches,
-            poles,
-            zeros,
-            loop_tf: Some(l.clone()),
+            poles: rl.poles.clone(),
+            zeros: rl.zeros.clone(),
+            loop_tf: None,
             marks: Vec::new(),
+            special,
         });
-        me
+        self
     }
 
     /// Adds a locus computed elsewhere: `branches[i]` is one closed-loop pole along the
@@ -179,13 +162,13 @@ impl RootLocusPlot {
             zeros: zeros.to_vec(),
             loop_tf: None,
             marks: Vec::new(),
+            special: Vec::new(),
         });
         self
     }
 
     /// Marks the closed-loop poles at gain `k` of the locus added last (one added with
-    /// [`transfer_function`](RootLocusPlot::transfer_function)), with a note at the pole of
-    /// greatest imaginary part.
+    /// [`system`](RootLocusPlot::system)), with a note at the pole of greatest imaginary part.
     pub fn mark_gain(mut self, k: f64, text: impl Into<String>) -> RootLocusPlot {
         let Some(locus) = self.loci.last_mut() else {
             return self.fail(Error::Invalid {
@@ -198,12 +181,35 @@ impl RootLocusPlot {
                     .into(),
             });
         };
-        match closed_loop_poles(l, k) {
-            Ok(p) => {
-                locus.marks.push((p, text.into()));
+        match closed_loop_poles(l, &[k]) {
+            Ok(mut p) => {
+                locus.marks.push((p.pop().unwrap_or_default(), text.into()));
                 self
             }
             Err(e) => self.fail(e),
+        }
+    }
+
+    /// Shows `lo ..= hi` of the real axis only (python-control's `xlim`; the branches are
+    /// clipped to it). By default the view spans the open-loop poles and zeros.
+    pub fn x_range(mut self, lo: f64, hi: f64) -> RootLocusPlot {
+        match check_range("x", lo, hi, false) {
+            Some(e) => self.fail(e),
+            None => {
+                self.x_range = Some((lo, hi));
+                self
+            }
+        }
+    }
+
+    /// Shows `lo ..= hi` of the imaginary axis only (python-control's `ylim`).
+    pub fn y_range(mut self, lo: f64, hi: f64) -> RootLocusPlot {
+        match check_range("y", lo, hi, false) {
+            Some(e) => self.fail(e),
+            None => {
+                self.y_range = Some((lo, hi));
+                self
+            }
         }
     }
 
@@ -259,6 +265,15 @@ impl RootLocusPlot {
             }
             anchors.extend_from_slice(&locus.poles);
             anchors.extend_from_slice(&locus.zeros);
+            for (at, text) in &locus.special {
+                anchors.push(*at);
+                panel.marks.push(Mark::Point {
+                    at: (at.re, at.im),
+                    marker: Marker::Triangle,
+                    colour,
+                    text: text.clone(),
+                });
+            }
             for (poles, text) in &locus.marks {
                 anchors.extend_from_slice(poles);
                 let top = poles
@@ -293,8 +308,8 @@ impl RootLocusPlot {
             }
         }
         let (x, y) = view(&all);
-        panel.x.range = Some(x);
-        panel.y.range = Some(y);
+        panel.x.range = Some(self.x_range.unwrap_or(x));
+        panel.y.range = Some(self.y_range.unwrap_or(y));
         axes(&mut panel);
         Ok(Figure {
             title: self.title.clone(),
@@ -320,21 +335,5 @@ impl RootLocusPlot {
     /// As [`to_svg`](RootLocusPlot::to_svg); [`Error::Io`] if the file cannot be written.
     pub fn save_svg(&self, path: impl AsRef<Path>) -> Result<PathBuf> {
         write_svg(&self.to_svg()?, path.as_ref())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn tracking_follows_the_nearest_root() {
-        let c = |re: f64, im: f64| Complex64::new(re, im);
-        let prev = [c(-1.0, 0.1), c(-1.0, -0.1), c(-5.0, 0.0)];
-        let next = [c(-5.1, 0.0), c(-1.0, -0.2), c(-1.0, 0.2)];
-        assert_eq!(
-            track(&prev, &next),
-            [c(-1.0, 0.2), c(-1.0, -0.2), c(-5.1, 0.0)]
-        );
     }
 }

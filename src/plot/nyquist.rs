@@ -10,6 +10,7 @@ use super::line::{SIZE, write_svg};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, Dash, LineStyle, Marker};
 use crate::error::{Error, Result};
+use crate::freq::{FrequencyDomain, Nyquist, nyquist};
 use crate::tf::TransferFunction;
 
 /// Default [`NyquistPlot::max_magnitude`]: the view spans the curve where `|G| ≤ 10`.
@@ -19,19 +20,23 @@ const MAX_MAGNITUDE: f64 = 10.0;
 /// size (its plot area is about 800 × 420 pixels).
 const ASPECT: f64 = 420.0 / 800.0;
 
-/// A Nyquist plot: `G(jω)` for ω > 0 in each system's style, the mirror image (ω < 0) as a
-/// thin line of the same colour, and the point −1 marked. The view shows the curves where
-/// `|G| ≤` [`max_magnitude`](NyquistPlot::max_magnitude) (and −1 and the origin), with equal
-/// scales on both axes; what lies beyond is clipped.
+/// A Nyquist plot (python-control `nyquist_plot`, MATLAB `nyquist`): `G(jω)` for ω > 0 in
+/// each system's style, the mirror image (ω < 0) as a thin line of the same colour, and the
+/// point −1 marked. The view shows the curves where `|G| ≤`
+/// [`max_magnitude`](NyquistPlot::max_magnitude) (and −1 and the origin), with equal scales on
+/// both axes; what lies beyond is clipped.
+///
+/// [`system`](NyquistPlot::system) draws the curve [`freq::nyquist`](crate::freq::nyquist)
+/// computes (along the Nyquist contour, indented around poles on the imaginary axis) and
+/// labels it with the criterion's count: `N` encirclements of −1, `P` open-loop and `Z`
+/// closed-loop poles in the right half-plane.
 ///
 /// ```
 /// use dynsys::prelude::*;
 /// use dynsys::plot::NyquistPlot;
 /// let l = TransferFunction::new(&[2.0], &[1.0, 2.0, 2.0, 1.0])?;   // 2 / (s + 1)^3 -ish
-/// let svg = NyquistPlot::new("Nyquist plot")
-///     .transfer_function("L(s)", &l, &logspace(-2.0, 2.0, 400))
-///     .to_svg()?;
-/// assert!(svg.contains("L(s)") && svg.contains("−1"));
+/// let svg = NyquistPlot::new("Nyquist plot").system("L(s)", &l).to_svg()?;
+/// assert!(svg.contains("L(s): N = 0, P = 0, Z = 0") && svg.contains("−1"));
 /// # Ok::<(), dynsys::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +66,36 @@ impl NyquistPlot {
     pub fn add(mut self, label: impl Into<String>, response: &[Complex64]) -> NyquistPlot {
         self.curves.push((label.into(), response.to_vec()));
         self
+    }
+
+    /// Adds the Nyquist data of a loop ([`freq::nyquist`](crate::freq::nyquist)): its curve
+    /// along the contour, labelled with the count `N`, `P`, `Z`.
+    pub fn nyquist(self, label: impl Into<String>, n: &Nyquist) -> NyquistPlot {
+        let label = format!(
+            "{}: N = {}, P = {}, Z = {}",
+            label.into(),
+            n.encirclements,
+            n.open_loop_unstable,
+            n.closed_loop_unstable
+        );
+        self.add(label, &n.response)
+    }
+
+    /// Adds a SISO loop (a [`TransferFunction`], a one-by-one
+    /// [`StateSpace`](crate::StateSpace), a [`DelayedSystem`](crate::delay::DelayedSystem) with its
+    /// exact delays) as [`nyquist`](NyquistPlot::nyquist) draws it.
+    pub fn system<M: FrequencyDomain + ?Sized>(
+        mut self,
+        label: impl Into<String>,
+        l: &M,
+    ) -> NyquistPlot {
+        match nyquist(l) {
+            Ok(n) => self.nyquist(label, &n),
+            Err(e) => {
+                self.error.get_or_insert(e);
+                self
+            }
+        }
     }
 
     /// Adds a transfer function at the frequencies `w` (rad/s, increasing, positive).

@@ -10,6 +10,7 @@ use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle, Marker};
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
+use crate::structure::Zpk;
 use crate::tf::TransferFunction;
 
 /// Padding around the poles and zeros, a fraction of their spread.
@@ -105,15 +106,21 @@ impl PoleZeroMap {
         }
     }
 
-    /// Adds a state-space model's poles (its zeros are not computed here).
+    /// Adds a state-space model's poles and invariant zeros
+    /// ([`StateSpace::zeros`](crate::StateSpace::zeros)).
     pub fn state_space(mut self, label: impl Into<String>, g: &StateSpace) -> PoleZeroMap {
-        match g.poles() {
-            Ok(p) => self.add(label, &p, &[]),
-            Err(e) => {
+        match (g.poles(), g.zeros()) {
+            (Ok(p), Ok(z)) => self.add(label, &p, &z),
+            (Err(e), _) | (_, Err(e)) => {
                 self.error.get_or_insert(e);
                 self
             }
         }
+    }
+
+    /// Adds a zero-pole-gain model's poles and zeros.
+    pub fn zpk(self, label: impl Into<String>, g: &Zpk) -> PoleZeroMap {
+        self.add(label, g.poles(), g.zeros())
     }
 
     /// A note printed under the plot.

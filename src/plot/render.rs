@@ -272,10 +272,8 @@ fn free_place(drawn: &Drawn, w: f64, h: f64) -> Option<(f64, f64)> {
     })
 }
 
-fn note(root: &Area, text: &str, at: (f64, f64), pos: Pos, drawn: &mut Drawn) -> Result<()> {
-    if text.is_empty() {
-        return Ok(());
-    }
+/// The box a note's text takes when anchored at `at` in the position `pos`.
+fn note_box(text: &str, at: (f64, f64), pos: Pos) -> Rect {
     let w = text_width(text, LABEL_PX);
     let h = LABEL_PX as f64 + 2.0;
     let x0 = match pos.h_pos {
@@ -288,12 +286,19 @@ fn note(root: &Area, text: &str, at: (f64, f64), pos: Pos, drawn: &mut Drawn) ->
         VPos::Center => at.1 - 0.5 * h,
         VPos::Bottom => at.1 - h,
     };
-    drawn.boxes.push(Rect {
+    Rect {
         x0,
         x1: x0 + w,
         y0,
         y1: y0 + h,
-    });
+    }
+}
+
+fn note(root: &Area, text: &str, at: (f64, f64), pos: Pos, drawn: &mut Drawn) -> Result<()> {
+    if text.is_empty() {
+        return Ok(());
+    }
+    drawn.boxes.push(note_box(text, at, pos));
     let style = (FONT, LABEL_PX)
         .into_font()
         .color(&RGBColor(40, 40, 40))
@@ -408,13 +413,38 @@ fn draw_panel(
     };
     let to_plot = |p: (f64, f64)| (panel.x.to_plot(p.0), panel.y.to_plot(p.1));
 
+    // where the curves will run (pixels), so that the marks' notes keep off them
+    let mut curve_lines: Vec<Vec<(f64, f64)>> = Vec::new();
+    for curve in panel.curves.iter().filter(|c| c.style.dash != Dash::None) {
+        let pts: Vec<(f64, f64)> = curve.points.iter().map(|&p| to_plot(p)).collect();
+        for run in finite_runs(&pts) {
+            for part in clip_polyline(&run, &plot_rect) {
+                curve_lines.push(part.into_iter().map(to_px).collect());
+            }
+        }
+    }
+    let places = Places {
+        plot: &plot_rect,
+        area: &area_px,
+        curves: &curve_lines,
+    };
     for m in &panel.marks {
-        draw_mark(root, m, &to_plot, &to_px, &plot_rect, &area_px, &mut drawn)?;
+        draw_mark(root, m, &to_plot, &to_px, &places, &mut drawn)?;
     }
     for curve in &panel.curves {
         let pts: Vec<(f64, f64)> = curve.points.iter().map(|&p| to_plot(p)).collect();
         for run in finite_runs(&pts) {
-            for part in clip_polyline(&run, &plot_rect) {
+            // markers without a line are points, each drawn where it lies or not at all (a
+            // polyline clipped to the frame would put one on the frame)
+            let parts = if curve.style.dash == Dash::None {
+                run.iter()
+                    .filter(|p| plot_rect.contains(**p))
+                    .map(|p| vec![*p])
+                    .collect()
+            } else {
+                clip_polyline(&run, &plot_rect)
+            };
+            for part in parts {
                 let line: Vec<(f64, f64)> = thin(part.into_iter().map(to_px));
                 stroke(root, &line, &curve.style)?;
                 if let Some(m) = curve.style.marker {
@@ -440,16 +470,45 @@ fn draw_panel(
     Ok(drawn)
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What a mark's note must keep to and keep off.
+struct Places<'a> {
+    /// The panel's window in plotting coordinates.
+    plot: &'a Rect,
+    /// The plot area in pixels.
+    area: &'a Rect,
+    /// The curves in pixels.
+    curves: &'a [Vec<(f64, f64)>],
+}
+
+impl Places<'_> {
+    /// The first of the candidate note boxes inside the plot area that no curve, note or
+    /// marker covers; else the first inside; else the first.
+    fn pick(&self, boxes: &[Rect], drawn: &Drawn) -> usize {
+        let a = self.area;
+        let fits = |r: &Rect| r.x0 >= a.x0 && r.x1 <= a.x1 && r.y0 >= a.y0 && r.y1 <= a.y1;
+        let free = |r: &Rect| {
+            !self.curves.iter().any(|l| r.hit_by(l))
+                && !drawn
+                    .boxes
+                    .iter()
+                    .any(|b| b.x0 < r.x1 && b.x1 > r.x0 && b.y0 < r.y1 && b.y1 > r.y0)
+        };
+        (0..boxes.len())
+            .find(|&i| fits(&boxes[i]) && free(&boxes[i]))
+            .or_else(|| (0..boxes.len()).find(|&i| fits(&boxes[i])))
+            .unwrap_or(0)
+    }
+}
+
 fn draw_mark(
     root: &Area,
     m: &Mark,
     to_plot: &impl Fn((f64, f64)) -> (f64, f64),
     to_px: &impl Fn((f64, f64)) -> (f64, f64),
-    plot_rect: &Rect,
-    a: &Rect,
+    places: &Places<'_>,
     drawn: &mut Drawn,
 ) -> Result<()> {
+    let (plot_rect, a) = (places.plot, places.area);
     let grey = LineStyle {
         colour: Colour(90, 90, 90),
         dash: Dash::Dashed,
@@ -465,7 +524,11 @@ fn draw_mark(
             let (xpx, _) = to_px((xp, plot_rect.y0));
             let line = [(xpx, a.y0), (xpx, a.y1)];
             stroke(root, &line, &grey)?;
-            drawn.lines.push(line.to_vec());
+            // a reference line without a note (the axes of the complex plane) is as a grid
+            // line: the legend may cover it
+            if !text.is_empty() {
+                drawn.lines.push(line.to_vec());
+            }
             note(
                 root,
                 text,
@@ -482,7 +545,11 @@ fn draw_mark(
             let (_, ypx) = to_px((plot_rect.x0, yp));
             let line = [(a.x0, ypx), (a.x1, ypx)];
             stroke(root, &line, &grey)?;
-            drawn.lines.push(line.to_vec());
+            // a reference line without a note (the axes of the complex plane) is as a grid
+            // line: the legend may cover it
+            if !text.is_empty() {
+                drawn.lines.push(line.to_vec());
+            }
             note(
                 root,
                 text,
@@ -503,14 +570,18 @@ fn draw_mark(
             }
             let q = to_px(p);
             marker(root, q, *mk, *colour)?;
+            // the first of above right, below right, above left, below left that stays in the
+            // plot and covers no other note or marker (else the first that stays in the plot)
+            let candidates = [
+                ((q.0 + 8.0, q.1 - 6.0), Pos::new(HPos::Left, VPos::Bottom)),
+                ((q.0 + 8.0, q.1 + 6.0), Pos::new(HPos::Left, VPos::Top)),
+                ((q.0 - 8.0, q.1 - 6.0), Pos::new(HPos::Right, VPos::Bottom)),
+                ((q.0 - 8.0, q.1 + 6.0), Pos::new(HPos::Right, VPos::Top)),
+            ];
+            let boxes = candidates.map(|(at, pos)| note_box(text, at, pos));
+            let (at, pos) = candidates[places.pick(&boxes, drawn)];
             drawn.boxes.push(marker_box(q));
-            let right = q.0 + 8.0 + text_width(text, LABEL_PX) < a.x1;
-            let (at, h) = if right {
-                ((q.0 + 8.0, q.1 - 6.0), HPos::Left)
-            } else {
-                ((q.0 - 8.0, q.1 - 6.0), HPos::Right)
-            };
-            note(root, text, at, Pos::new(h, VPos::Bottom), drawn)
+            note(root, text, at, pos, drawn)
         }
         Mark::Segment {
             from,
@@ -533,13 +604,14 @@ fn draw_mark(
                     0.5 * (line[0].1 + line[line.len() - 1].1),
                 );
                 drawn.lines.push(line);
-                note(
-                    root,
-                    text,
-                    (mid.0 + 6.0, mid.1),
-                    Pos::new(HPos::Left, VPos::Center),
-                    drawn,
-                )?;
+                // right of the segment's middle, else left of it: where no curve passes
+                let candidates = [
+                    ((mid.0 + 6.0, mid.1), Pos::new(HPos::Left, VPos::Center)),
+                    ((mid.0 - 6.0, mid.1), Pos::new(HPos::Right, VPos::Center)),
+                ];
+                let boxes = candidates.map(|(at, pos)| note_box(text, at, pos));
+                let (at, pos) = candidates[places.pick(&boxes, drawn)];
+                note(root, text, at, pos, drawn)?;
             }
             Ok(())
         }

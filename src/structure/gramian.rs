@@ -88,6 +88,16 @@ pub fn gram_factor(sys: &StateSpace, which: Gramian) -> Result<DMatrix<f64>> {
 /// [`Error::Unstable`] naming the first pole with `Re p ≥ 0` (poles from the robust eigenvalue
 /// routine of [`StateSpace::poles`], which keeps integrators exactly at 0).
 pub(crate) fn check_stable(sys: &StateSpace, what: &str) -> Result<()> {
+    if sys.is_discrete() {
+        // the continuous-time Gramians of a difference equation would be silently wrong
+        return Err(Error::Invalid {
+            what: format!(
+                "{what} here is of a continuous-time model; this one is {}: its Gramians solve \
+                 the Stein equations (dlyap, dlyapchol)",
+                sys.domain()
+            ),
+        });
+    }
     match sys.poles()?.into_iter().find(|p| p.re >= 0.0) {
         Some(pole) => Err(Error::Unstable {
             what: what.to_string(),

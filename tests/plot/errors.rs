@@ -153,12 +153,30 @@ fn other_plots_errors() {
             .is_err()
     );
     let e = RootLocusPlot::new("r")
-        .transfer_function("g", &g, &[0.0, -1.0])
+        .system("g", &g)
+        .mark_gain(-1.0, "k")
         .to_svg()
         .unwrap_err();
     assert!(
         matches!(&e, Error::InvalidParameter { value, .. } if *value == -1.0),
         "{e}"
+    );
+    // a loop with a delay has infinitely many branches: freq::root_locus refuses it
+    let delayed = DelayedSystem::from_transfer_function(&g, 0.1, 0.0).unwrap();
+    let e = RootLocusPlot::new("r").system("d", &delayed).to_svg();
+    assert!(matches!(e, Err(Error::Invalid { .. })));
+    // a Bode plot of one channel only
+    let two = StateSpace::new(
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::from_element(2, 1, 1.0),
+        DMatrix::zeros(2, 1),
+    )
+    .unwrap();
+    let e = BodePlot::new("b").system("two outputs", &two).to_svg();
+    assert!(
+        matches!(e, Err(Error::DimensionMismatch { found: (2, 1), .. })),
+        "{e:?}"
     );
     let e = RootLocusPlot::new("r").mark_gain(1.0, "k").to_svg();
     assert!(matches!(e, Err(Error::Invalid { .. })));

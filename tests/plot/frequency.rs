@@ -68,6 +68,44 @@ fn margins_are_marked_with_their_values() {
 }
 
 #[test]
+fn margins_from_the_frequency_analysis_are_the_closed_form_ones() {
+    // the loop of the test above through dynsys::freq: the automatic grid, the computed
+    // margins (GM = 4 at √3, PM at √(2^(2/3) − 1)) give the same marks
+    let l = TransferFunction::new(&[2.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
+    let m = dynsys::freq::stability_margins(&l).unwrap();
+    let svg = BodePlot::new("margins")
+        .system("L", &l)
+        .margins(&m)
+        .to_svg()
+        .unwrap();
+    let t = texts(&svg);
+    assert!(
+        t.iter().any(|s| s == "GM = 12 dB at ω = 1.73 rad/s"),
+        "{t:?}"
+    );
+    assert!(
+        t.iter().any(|s| s.starts_with("PM = 67.6° at ω = 0.766")),
+        "{t:?}"
+    );
+}
+
+#[test]
+fn a_nyquist_plot_of_a_model_carries_the_criterion_count() {
+    // an unstable plant stabilised: L = 2 (s + 1) / (s (s − 1)): P = 1, one counter-clockwise
+    // encirclement (N = −1), Z = 0 (closed loop s² + s + 2)
+    let l = TransferFunction::new(&[2.0, 2.0], &[1.0, -1.0, 0.0]).unwrap();
+    let svg = NyquistPlot::new("Nyquist")
+        .system("L", &l)
+        .to_svg()
+        .unwrap();
+    assert!(
+        has_text(&svg, "L: N = -1, P = 1, Z = 0 (ω > 0)"),
+        "{:?}",
+        texts(&svg)
+    );
+}
+
+#[test]
 fn margins_without_a_crossover_draw_nothing() {
     let l = fin_loop();
     let svg = BodePlot::new("no phase crossover")
