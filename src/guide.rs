@@ -9,10 +9,6 @@
 //!
 //! ## Function by function
 //!
-//! Rows marked *(issue 12)*, *(issue 13)* or *(issue 14)* name functions being added by the
-//! issues on discrete time, frequency-domain analysis and structure/state feedback; they are
-//! not in this build yet.
-//!
 //! | python-control | MATLAB | dynsys | notes |
 //! |---|---|---|---|
 //! | `tf(num, den)`, `tf('s')` | `tf(num, den)`, `tf('s')` | [`TransferFunction::new`](crate::TransferFunction::new), [`TransferFunction::s`](crate::TransferFunction::s) | coefficients highest power first in all three; SISO (MIMO lives in [`StateSpace`](crate::StateSpace)) |
@@ -37,21 +33,34 @@
 //! | `pade(T, n)` | `pade(T, n)` | [`delay::pade`](crate::delay::pade)`(td, n)`, [`pade_with_degrees`](crate::delay::pade_with_degrees) | returns a `TransferFunction`, not `(num, den)` |
 //! | (none: delays only as Padé) | `exp(-T*s)`, `InputDelay` | [`DelayedSystem`](crate::delay::DelayedSystem) | the exact delay in simulation and interconnection |
 //! | `logspace(a, b, n)` (numpy) | `logspace` | [`analysis::logspace`](crate::analysis::logspace) | exponents, as numpy's |
-//! | `c2d(sys, Ts, method)`, `sample_system` | `c2d` | `dynsys::discrete::c2d` *(issue 12)* | |
-//! | `d2c` | `d2c` | `dynsys::discrete::d2c` *(issue 12)* | |
-//! | `frequency_response`, `bode(sys)` data | `bode` data | [`TransferFunction::bode`](crate::TransferFunction::bode) today; `dynsys::freq::bode` *(issue 13)* | magnitude in dB, phase in degrees unwrapped from low frequency |
-//! | `bode_plot` | `bode` | [`plot::BodePlot`](crate::plot::BodePlot) (feature `plot`) | SVG; margins marked from [`MarginMarks`](crate::plot::MarginMarks) |
-//! | `nyquist_plot` | `nyquist` | [`plot::NyquistPlot`](crate::plot::NyquistPlot); data: `dynsys::freq::nyquist` *(issue 13)* | |
-//! | `margin`, `stability_margins` | `margin`, `allmargin` | `dynsys::freq::stability_margins` *(issue 13)* | |
-//! | `root_locus`, `root_locus_plot` | `rlocus` | [`plot::RootLocusPlot`](crate::plot::RootLocusPlot); data: `dynsys::freq::root_locus` *(issue 13)* | |
+//! | `tf(num, den, dt)`, `ss(A, B, C, D, dt)` | `tf(num, den, Ts)` | [`TransferFunction::new_discrete`](crate::TransferFunction::new_discrete), [`StateSpace::new_discrete`](crate::StateSpace::new_discrete) | a model knows its [`TimeDomain`](crate::TimeDomain); mixing domains is an `Err` naming both; prints in `z` |
+//! | `c2d(sys, Ts, method)`, `sample_system` | `c2d(sys, Ts, method)` | [`TransferFunction::c2d`](crate::TransferFunction::c2d)`(ts, C2d::Zoh)`, [`StateSpace::c2d`](crate::StateSpace::c2d) | [`C2d`](crate::discrete::C2d): zoh, foh, tustin, prewarp, matched, impulse, Euler forward and backward, gbt |
+//! | `d2c` (MATLAB) | `d2c` | [`TransferFunction::d2c`](crate::TransferFunction::d2c), [`StateSpace::d2c`](crate::StateSpace::d2c) | [`D2c`](crate::discrete::D2c): zoh (matrix logarithm), tustin |
+//! | `forced_response` of a sampled model | `lsim` | any method's runs ([`Simulator`](crate::sim::Simulator)) | a discrete model runs its own recursion on its samples; [`Zoh`](crate::sim::Zoh), [`Foh`](crate::sim::Foh) step continuous LTI models exactly |
+//! | `frequency_response`, `bode(sys, plot=False)` | `bode` data, `freqresp` | [`freq::bode`](crate::freq::bode), [`TransferFunction::bode`](crate::TransferFunction::bode), [`freq::frequency_grid`](crate::freq::frequency_grid) | magnitude in dB, phase in degrees continuous from `ω → 0+` whatever the grid |
+//! | `bode_plot` | `bode`, `margin` (plot) | [`plot::BodePlot`](crate::plot::BodePlot) (feature `plot`) | SVG; [`margins`](crate::plot::BodePlot::margins) from `stability_margins` marked |
+//! | `margin`, `stability_margins` | `margin`, `allmargin` | [`freq::stability_margins`](crate::freq::stability_margins) | every crossover by root finding, never a grid point; delay margins, exact delays ([`DelayedSystem`](crate::delay::DelayedSystem)) |
+//! | `nyquist_response` | `nyquist` data | [`freq::nyquist`](crate::freq::nyquist) | the count `N`, `P`, `Z` along an indented contour |
+//! | `nyquist_plot` | `nyquist` | [`plot::NyquistPlot`](crate::plot::NyquistPlot) | the legend carries the count |
+//! | `bandwidth` | `bandwidth` | [`freq::bandwidth`](crate::freq::bandwidth), [`bandwidth_with_drop`](crate::freq::bandwidth_with_drop) | |
+//! | `linfnorm`, `norm(sys, inf)` | `hinfnorm`, `getPeakGain` | [`freq::hinf_norm`](crate::freq::hinf_norm), [`peak_gain`](crate::freq::peak_gain) | Bruinsma–Steinbuch level sets; the frequency too |
+//! | `norm(sys, 2)` | `norm(sys, 2)` | [`freq::h2_norm`](crate::freq::h2_norm) | |
+//! | `gangof4_response` | `loopsens` | [`freq::sensitivity`](crate::freq::sensitivity), [`complementary_sensitivity`](crate::freq::complementary_sensitivity), [`gang_of_four`](crate::freq::gang_of_four) | |
+//! | `root_locus_map`, `root_locus(plot=False)` | `rlocus` data | [`freq::root_locus`](crate::freq::root_locus), [`closed_loop_poles`](crate::freq::closed_loop_poles) | adaptive gains; breakaway points, critical gains, stable gain ranges |
+//! | `root_locus`, `root_locus_plot` | `rlocus` | [`plot::RootLocusPlot`](crate::plot::RootLocusPlot) | breakaway points and axis crossings marked with their gains |
+//! | (interactive click) | `rlocfind` | [`freq::gain_for_pole`](crate::freq::gain_for_pole) | the gain and whether the point is on the locus |
 //! | `pzmap`, `pole_zero_plot` | `pzmap` | [`plot::PoleZeroMap`](crate::plot::PoleZeroMap) | |
 //! | `step_response(...).plot()`, `time_response_plot` | `step` (plot) | [`Response::plot`](crate::sim::Response::plot), [`plot::Plot`](crate::plot::Plot) | several runs overlaid, a difference panel on request |
-//! | `zpk(z, p, k)` | `zpk` | `dynsys::structure::Zpk` *(issue 14)* | |
-//! | `minreal` | `minreal` | `minreal` of `TransferFunction` and `StateSpace` *(issue 14)* | |
-//! | `ctrb`, `obsv` | `ctrb`, `obsv` | `dynsys::structure::ctrb`, `obsv` *(issue 14)* | |
+//! | `zpk(z, p, k)` | `zpk` | [`structure::Zpk`](crate::structure::Zpk), [`TransferFunction::to_zpk`](crate::TransferFunction::to_zpk) | `k` is the ratio of leading coefficients, as in both; prints factored |
+//! | `zeros(ss)`, `tzero` | `tzero` | [`StateSpace::zeros`](crate::StateSpace::zeros), [`transmission_zeros`](crate::StateSpace::transmission_zeros) | invariant zeros (Emami-Naeini–Van Dooren) |
+//! | `minreal` | `minreal` | [`TransferFunction::minreal`](crate::TransferFunction::minreal), [`StateSpace::minreal`](crate::StateSpace::minreal) | returns what was cancelled or removed too |
+//! | `ctrb`, `obsv` | `ctrb`, `obsv`, `ctrbf` | [`structure::ctrb`](crate::structure::ctrb), [`obsv`](crate::structure::obsv), [`controllable_staircase`](crate::structure::controllable_staircase), [`pbh`](crate::structure::pbh) | ranks numerically, with margins |
 //! | `lyap`, `dlyap`, `gram` | `lyap`, `dlyap`, `gram` | [`structure::lyap`](crate::structure::lyap), [`dlyap`](crate::structure::dlyap), [`gram`](crate::structure::gram) | |
-//! | `place` | `place` | `dynsys::design::place` *(issue 14)* | |
-//! | `lqr` | `lqr` | `dynsys::design::lqr` *(issue 14)* | |
+//! | `care`, `dare` | `icare`, `idare` | [`structure::care`](crate::structure::care), [`dare`](crate::structure::dare) | residual and stability checked; an `Err` says why no stabilising solution exists |
+//! | `hsvd`, `balred`, `balreal` | `hsvd`, `balred`, `balreal` | [`structure::hsvd`](crate::structure::hsvd), [`balred`](crate::structure::balred), [`balreal`](crate::structure::balreal) | the error bound `2 Σ σᵢ` with the result; unstable part kept |
+//! | `place`, `acker` | `place`, `acker` | [`design::place`](crate::design::place), [`acker`](crate::design::acker) | `u = −K x` |
+//! | `lqr`, `dlqr`, `lqe`, `dlqe` | `lqr`, `dlqr`, `lqe`, `dlqe` | [`design::lqr`](crate::design::lqr), [`dlqr`](crate::design::dlqr), [`lqe`](crate::design::lqe), [`dlqe`](crate::design::dlqe) | `lqr_cross` for the cross weight N |
+//! | `create_statefbk_iosystem` | `ss(A - B*K, B, C, D)` | [`design::state_feedback`](crate::design::state_feedback); [`StateFeedback`](crate::design::StateFeedback) around a nonlinear model | |
 //!
 //! ## Conventions that differ
 //!
@@ -91,6 +100,12 @@
 //! - **Exact delays in time simulation** and in interconnections
 //!   ([`DelayedSystem`](crate::delay::DelayedSystem), `connect_delayed`): python-control
 //!   simulates delays only through Padé approximations.
+//! - **Margins of loops with exact delays** and every crossover found by root finding
+//!   ([`freq::stability_margins`](crate::freq::stability_margins) of a
+//!   [`DelayedSystem`](crate::delay::DelayedSystem)); python-control evaluates delays only as
+//!   Padé approximations.
+//! - **Exact holds as integrators**: [`Zoh`](crate::sim::Zoh) and [`Foh`](crate::sim::Foh) run
+//!   continuous LTI models on the same surface as RK4, the step for a stiff model.
 //! - **Signal-flow graphs and Mason's gain formula** with every path, loop and cofactor
 //!   ([`sfg`](crate::sfg)).
 //! - **Transport-lag tools**: `Td = d / v`, Maclaurin approximations, the Padé order for a
@@ -123,6 +138,37 @@
 //! assert_eq!(num.degree(), 3);
 //! assert_eq!(den.coeffs()[0], 1.0);
 //! println!("{cl}\n{info:.4}");
+//! # Ok::<(), dynsys::Error>(())
+//! ```
+//!
+//! Frequency analysis, sampling and design (python-control's `margin`, `c2d`, `rlocus`,
+//! `place`, `lqr`, `minreal`, `balred`):
+//! ```
+//! use dynsys::prelude::*;
+//! use dynsys::{design, freq, structure};
+//! // fin servo loop with La neglected, K = 10 (4-S-2): 45000 / (s (s + 361.2))
+//! let l = TransferFunction::new(&[45000.0], &[1.0, 361.2, 0.0])?;
+//! let m = freq::stability_margins(&l)?;                // margin(L)
+//! assert!(m.gain_margin.is_infinite() && m.phase_margin > 60.0);
+//! let rl = freq::root_locus(&l)?;                       // rlocus: meet at -180.6
+//! assert!((rl.breakaway[0].s.re + 180.6).abs() < 1e-9);
+//! let ld = l.c2d(1e-3, C2d::Zoh)?;                      // c2d(L, 1e-3, 'zoh')
+//! assert_eq!(ld.sample_time(), Some(1e-3));
+//! let cl = l.feedback(&TransferFunction::gain(1.0))?.to_state_space()?;
+//! let hinf = freq::hinf_norm(&cl)?;                     // hinfnorm: the resonance peak
+//! assert!(hinf.value >= 1.0);
+//! // a double integrator: poles placed at -1 ± j, then LQR with Q = I, R = 1
+//! let (a, b) = (DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]), DMatrix::from_row_slice(2, 1, &[0.0, 1.0]));
+//! let k = design::place(&a, &b, &[Complex64::new(-1.0, 1.0), Complex64::new(-1.0, -1.0)])?;
+//! assert!((k[(0, 0)] - 2.0).abs() < 1e-12 && (k[(0, 1)] - 2.0).abs() < 1e-12);  // s² + 2s + 2
+//! let lq = design::lqr(&a, &b, &DMatrix::identity(2, 2), &DMatrix::identity(1, 1))?;
+//! assert!((lq.gain[(0, 1)] - 3f64.sqrt()).abs() < 1e-12);
+//! // a model with a cancelling pair, reduced by minreal and balred
+//! let g = TransferFunction::new(&[1.0, 1.0], &[1.0, 3.0, 2.0])?.to_state_space()?; // (s+1)/((s+1)(s+2))
+//! assert_eq!(g.minreal()?.system.n_states(), 1);
+//! let fast = TransferFunction::new(&[1.0, 101.0], &[1.0, 101.0, 100.0])?.to_state_space()?;
+//! let red = structure::balred(&fast, 1, structure::Reduction::Truncate)?;
+//! assert_eq!(red.system.n_states(), 1);
 //! # Ok::<(), dynsys::Error>(())
 //! ```
 //!
