@@ -566,7 +566,8 @@ impl StateSpace {
 
 /// The four matrices as aligned blocks (`A = [ … ]`, each column right-aligned), numbers by
 /// the crate's rule ([`dynsys::format`](mod@crate::format): `{:.4}` shows 4 significant digits);
-/// a model without states shows `D` alone.
+/// a model without states shows `D` alone; a discrete-time model ends with its sample time
+/// (`Ts = 0.001 s`).
 ///
 /// ```
 /// use dynsys::prelude::*;
@@ -599,7 +600,11 @@ impl std::fmt::Display for StateSpace {
             .map(|(name, m)| labelled_matrix(name, m, digits))
             .collect()
         };
-        f.write_str(&blocks.join("\n\n"))
+        f.write_str(&blocks.join("\n\n"))?;
+        match self.sample_time() {
+            Some(ts) => write!(f, "\n\nTs = {} s", crate::format::real(ts, digits)),
+            None => Ok(()),
+        }
     }
 }
 

@@ -122,3 +122,48 @@ fn polynomials_in_z() {
         "      0.01 z\n------------------\nz^2 - 1.8 z + 0.81"
     );
 }
+
+#[test]
+fn discrete_models_print_in_z_with_their_sample_time() {
+    // 1 / (s + 1) sampled with a zero-order hold at Ts = 0.1 s: (1 − e^{−0.1}) / (z − e^{−0.1})
+    let g = TransferFunction::new(&[1.0], &[1.0, 1.0])
+        .unwrap()
+        .c2d(0.1, C2d::Zoh)
+        .unwrap();
+    let text = format!("{g:.4}");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[2], "z - 0.9048"); // e^{−0.1} = 0.904837…
+    assert_eq!(lines[0].trim(), "0.09516"); // 1 − e^{−0.1} = 0.0951626…
+    let ss = StateSpace::new_discrete(
+        dmatrix![0.5],
+        dmatrix![1.0],
+        dmatrix![1.0],
+        dmatrix![0.0],
+        1e-3,
+    )
+    .unwrap();
+    assert!(
+        ss.to_string().ends_with("D = [ 0 ]\n\nTs = 0.001 s"),
+        "{ss}"
+    );
+}
+
+#[test]
+fn zpk_prints_factored() {
+    use dynsys::structure::Zpk;
+    let c = |re: f64, im: f64| Complex64::new(re, im);
+    // 2 (s + 3) / (s^2 (s^2 + 2 s + 5)): poles 0, 0, -1 ± 2j
+    let g = Zpk::new(
+        &[c(-3.0, 0.0)],
+        &[c(0.0, 0.0), c(0.0, 0.0), c(-1.0, 2.0), c(-1.0, -2.0)],
+        2.0,
+    )
+    .unwrap();
+    let text = g.to_string();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0].trim(), "2 (s + 3)");
+    assert_eq!(lines[2], "s^2 (s^2 + 2 s + 5)");
+    // no poles: one line; a unit gain is left out, a gain of -1 is a sign
+    let z = Zpk::new(&[c(1.0, 0.0)], &[], -1.0).unwrap();
+    assert_eq!(z.to_string(), "-(s - 1)");
+}
