@@ -7,7 +7,7 @@
 //! `minreal`, with its Hankel singular values before and after, and by `balred` with the
 //! a-priori bound 2 Σ σ checked.
 //!
-//! Run with `cargo run --release --example design_tour`; `DYNSYS_FAST=1` for a short run.
+//! Run with `cargo run --release --features plot --example design_tour`; `DYNSYS_FAST=1` for a short run.
 //! SVG plots go to the output folder printed at the end; the last line is a summary.
 mod common;
 

@@ -3,6 +3,8 @@
 //! models, where Tustin's frequency warping shows, and the exact zero-order-hold stepper
 //! against RK4 on a stiff dc motor at h = 1 ms. Pictures go to the output folder printed at
 //! the end.
+//!
+//! Run with `cargo run --release --features plot --example discrete_tour`.
 mod common;
 
 use common::{Series, plot};

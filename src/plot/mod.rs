@@ -1,12 +1,17 @@
 //! Plots as SVG (feature `plot`): time responses, Bode, Nyquist, pole-zero maps, root loci.
 //!
-//! | python-control | dynsys |
-//! |---|---|
-//! | `step_response(sys).plot()`, `time_response_plot` | [`Response::plot`](crate::sim::Response::plot), [`Plot`] |
-//! | `bode_plot` | [`BodePlot`] |
-//! | `nyquist_plot` | [`NyquistPlot`] |
-//! | `pzmap`, `pole_zero_plot` | [`PoleZeroMap`] |
-//! | `root_locus_plot` | [`RootLocusPlot`] |
+//! | python-control | dynsys | what it draws |
+//! |---|---|---|
+//! | `step_response(sys).plot()`, `time_response_plot` | [`Response::plot`](crate::sim::Response::plot), [`Plot`] | a [`Response`](crate::sim::Response)'s signals, or any curves |
+//! | `bode_plot` | [`BodePlot`] | [`freq::bode`](crate::freq::bode) on [`freq::frequency_grid`](crate::freq::frequency_grid), margins from [`freq::stability_margins`](crate::freq::stability_margins) |
+//! | `nyquist_plot` | [`NyquistPlot`] | [`freq::nyquist`](crate::freq::nyquist)'s contour, with its count |
+//! | `pzmap`, `pole_zero_plot` | [`PoleZeroMap`] | poles and zeros of a transfer function, state-space model or [`Zpk`](crate::structure::Zpk) |
+//! | `root_locus_plot` | [`RootLocusPlot`] | [`freq::root_locus`](crate::freq::root_locus): branches, breakaway points, critical gains |
+//!
+//! Each frequency-domain plot takes any SISO model the analysis takes
+//! ([`TransferFunction`](crate::TransferFunction), [`StateSpace`](crate::StateSpace),
+//! [`DelayedSystem`](crate::delay::DelayedSystem) where the analysis allows delays) through its
+//! `system` method, or the analysis's result itself (`add`, `nyquist`, `locus`).
 //!
 //! Every plot is a builder: add curves, label the axes with their units, then
 //! [`save_svg`](Plot::save_svg) (or [`to_svg`](Plot::to_svg) for the document as a string).
