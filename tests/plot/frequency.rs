@@ -3,7 +3,7 @@
 use dynsys::plot::{BodePlot, MarginMarks, NyquistPlot};
 use dynsys::prelude::*;
 
-use crate::svg::{has_text, numbers, texts, unclean};
+use crate::svg::{anchor_of, has_text, numbers, texts, unclean};
 
 /// The fin servo's loop with La neglected, K = 1 (4-S-2): 4500 / (s (s + 361.2)).
 fn fin_loop() -> TransferFunction {
@@ -87,6 +87,28 @@ fn margins_from_the_frequency_analysis_are_the_closed_form_ones() {
         t.iter().any(|s| s.starts_with("PM = 67.6° at ω = 0.766")),
         "{t:?}"
     );
+}
+
+#[test]
+fn a_margin_note_goes_to_the_side_of_its_segment_where_no_curve_passes() {
+    // the fin servo's third-order loop at K = 100 (4-306): the phase falls through −160° at
+    // the gain crossover and through −180° just above it, so right of the phase-margin
+    // segment the curve runs through the note's place; left of it the phase is above −160°.
+    // The magnitude falls to the right of the gain-margin segment: its note stays right.
+    let l = dynsys::models::fin_servo::FinServo::default()
+        .forward_path_closed_form(100.0)
+        .unwrap();
+    let m = dynsys::freq::stability_margins(&l).unwrap();
+    let svg = BodePlot::new("K = 100")
+        .system("L", &l)
+        .margins(&m)
+        .to_svg()
+        .unwrap();
+    let t = texts(&svg);
+    let pm = t.iter().find(|s| s.starts_with("PM = ")).expect("PM note");
+    let gm = t.iter().find(|s| s.starts_with("GM = ")).expect("GM note");
+    assert_eq!(anchor_of(&svg, pm).as_deref(), Some("end"), "{pm}");
+    assert_eq!(anchor_of(&svg, gm).as_deref(), Some("start"), "{gm}");
 }
 
 #[test]

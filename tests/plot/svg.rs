@@ -66,3 +66,16 @@ pub fn unclean(label: &str) -> bool {
         || label.contains("00000")
         || label.contains("99999")
 }
+
+/// The `text-anchor` of the `<text>` element that reads `s` (`start`, `middle`, `end`).
+pub fn anchor_of(svg: &str, s: &str) -> Option<String> {
+    svg.split("<text").skip(1).find_map(|t| {
+        let body = &t[t.find('>')? + 1..];
+        if unescape(body[..body.find("</text>")?].trim()) != s {
+            return None;
+        }
+        let key = "text-anchor=\"";
+        let i = t.find(key)? + key.len();
+        Some(t[i..i + t[i..].find('"')?].to_string())
+    })
+}
