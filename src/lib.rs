@@ -8,6 +8,10 @@
 //! python-control and scipy). Time is in seconds and units are SI unless a model says otherwise.
 //! Equation numbers like (4-208) refer to the source chapter, "modelling of dynamic systems".
 //!
+//! Coming from python-control or MATLAB? [`guide`] maps their functions to dynsys's, function by
+//! function, with the conventions that differ. Numbers print as people write them
+//! ([`format`](mod@crate::format)); plots are SVG files (feature `plot`, [`plot`](mod@crate::plot) when enabled).
+//!
 //! ## Map: chapter topic → module
 //! | topic | module |
 //! |---|---|
@@ -83,9 +87,11 @@
 #![forbid(unsafe_code)]
 
 // in the order the files build on each other (no file imports one above it):
-// error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis, discrete
+// format <- error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis,
+//       discrete
 //       <- structure <- sim
 //       <- design, linearize, delay, connect, sfg <- freq (needs DelayedSystem) <- models, units
+//       <- plot (feature `plot`: draws freq, sim and analysis results), guide (docs only)
 pub mod analysis;
 pub mod connect;
 mod conversions;
@@ -93,12 +99,16 @@ pub mod delay;
 pub mod design;
 pub mod discrete;
 pub mod error;
+pub mod format;
 pub mod freq;
+pub mod guide;
 mod interconnect;
 mod linalg;
 pub mod linearize;
 mod lti;
 pub mod models;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod poly;
 pub mod sfg;
 pub mod sim;

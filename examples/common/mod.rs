@@ -1,9 +1,8 @@
-//! Shared helpers of the examples: where output goes, fast mode, and SVG line plots.
+//! Shared helpers of the examples: where output goes and fast mode. The plots themselves are
+//! the library's (`dynsys::plot`, feature `plot`).
 #![allow(dead_code)]
 
 use std::path::PathBuf;
-
-use plotters::prelude::*;
 
 /// True when `DYNSYS_FAST` is set (CI runs the examples with short settings).
 pub fn fast() -> bool {
@@ -21,19 +20,12 @@ pub fn out_dir(name: &str) -> PathBuf {
     dir
 }
 
-/// Distinct, readable line colours (blue, vermilion, green, black, purple, orange, sky, grey).
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 90, 181),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 140, 70),
-    RGBColor(0, 0, 0),
-    RGBColor(150, 60, 170),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(120, 120, 120),
-];
+/// Prints where a picture went.
+pub fn wrote(path: &std::path::Path) {
+    println!("wrote {}", path.display());
+}
 
-/// One curve of a plot.
+/// One curve of a [`plot`]: a legend label and its samples.
 pub struct Series<'a> {
     /// Legend text.
     pub label: String,
@@ -54,8 +46,9 @@ impl<'a> Series<'a> {
     }
 }
 
-/// Draws the curves into an SVG file with a title, axis labels (with units) and a legend.
-/// Returns the path written.
+/// Draws the curves with the library's [`dynsys::plot::Plot`] (its styles, legend placement
+/// and ticks) into `dir/file`, with a title and axis labels (with units). Returns the path.
+#[cfg(feature = "plot")]
 pub fn plot(
     dir: &std::path::Path,
     file: &str,
@@ -63,82 +56,14 @@ pub fn plot(
     x_label: &str,
     y_label: &str,
     series: &[Series<'_>],
-) -> Result<PathBuf, Box<dyn std::error::Error>> {
-    let path = dir.join(file);
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
+) -> Result<PathBuf, dynsys::Error> {
+    let mut p = dynsys::plot::Plot::new(title)
+        .x_label(x_label)
+        .y_label(y_label);
     for s in series {
-        for (&x, &y) in s.x.iter().zip(s.y) {
-            if x.is_finite() && y.is_finite() {
-                x0 = x0.min(x);
-                x1 = x1.max(x);
-                y0 = y0.min(y);
-                y1 = y1.max(y);
-            }
-        }
+        p = p.line(s.label.clone(), s.x, s.y);
     }
-    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
-        x1 = x0 + 1.0;
-    }
-    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
-        y0 -= 0.5;
-        y1 += 0.5;
-    }
-    let pad = 0.05 * (y1 - y0);
-    let (y0, y1) = (y0 - pad, y1 + pad);
-    draw(&path, title, x_label, y_label, series, (x0, x1, y0, y1))?;
-    Ok(path)
-}
-
-fn draw(
-    path: &std::path::Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series<'_>],
-    (x0, x1, y0, y1): (f64, f64, f64, f64),
-) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(path, (900, 540)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style(("sans-serif", 14))
-        .draw()?;
-    for (k, s) in series.iter().enumerate() {
-        let color = PALETTE[k % PALETTE.len()].to_rgba();
-        let pts: Vec<(f64, f64)> =
-            s.x.iter()
-                .zip(s.y)
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .map(|(&x, &y)| (x, y))
-                .collect();
-        chart
-            .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
-            .label(s.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()?;
-    root.present()?;
-    Ok(())
+    p.save_svg(dir.join(file))
 }
 
 /// Keeps at most `max` evenly spaced samples of a signal (plots need no more).
@@ -150,4 +75,43 @@ pub fn thin(x: &[f64], max: usize) -> Vec<f64> {
     (0..max)
         .map(|k| x[((k as f64 * step).round() as usize).min(x.len() - 1)])
         .collect()
+}
+
+/// The pictures side by side, `columns` to a row, as one SVG document (each picture nested at
+/// its place, at its own size; a row as high as its highest picture).
+pub fn svg_grid(pictures: &[&String], columns: usize) -> String {
+    let size = |svg: &str| -> (f64, f64) {
+        let attr = |name: &str| {
+            let key = format!("{name}=\"");
+            svg.find(&key)
+                .and_then(|i| {
+                    let rest = &svg[i + key.len()..];
+                    rest[..rest.find('"')?].trim_end_matches("px").parse().ok()
+                })
+                .unwrap_or(600.0)
+        };
+        (attr("width"), attr("height"))
+    };
+    let columns = columns.max(1);
+    let (mut body, mut y, mut width) = (String::new(), 0.0f64, 0.0f64);
+    for row in pictures.chunks(columns) {
+        let (mut x, mut height) = (0.0f64, 0.0f64);
+        for svg in row {
+            let (w, h) = size(svg);
+            // the nested document without its XML declaration, placed at (x, y)
+            let start = svg.find("<svg").unwrap_or(0);
+            let nested = svg[start..].replacen("<svg", &format!("<svg x=\"{x}\" y=\"{y}\""), 1);
+            body.push_str(&nested);
+            body.push('\n');
+            x += w;
+            height = height.max(h);
+        }
+        width = width.max(x);
+        y += height;
+    }
+    format!(
+        "<svg width=\"{width}\" height=\"{y}\" viewBox=\"0 0 {width} {y}\" \
+         xmlns=\"http://www.w3.org/2000/svg\">\n<rect width=\"100%\" height=\"100%\" \
+         fill=\"white\"/>\n{body}</svg>\n"
+    )
 }
