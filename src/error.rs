@@ -162,6 +162,13 @@ pub enum Error {
         /// Its smallest eigenvalue.
         eigenvalue: f64,
     },
+    /// Writing output (a plot's SVG file) failed.
+    Io {
+        /// The file, or what was being written.
+        path: String,
+        /// The reason the system or the drawing library gave.
+        reason: String,
+    },
     /// Two models of different time domains (continuous and discrete, or two sample times)
     /// were connected.
     TimeDomainMismatch {
@@ -259,6 +266,7 @@ impl fmt::Display for Error {
                 f,
                 "{name} must be {required}, but its smallest eigenvalue is {eigenvalue:e}"
             ),
+            Error::Io { path, reason } => write!(f, "cannot write {path}: {reason}"),
             Error::TimeDomainMismatch {
                 what,
                 first,

@@ -8,7 +8,10 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use std::fmt;
+
 use crate::error::{Error, Result, check_index};
+use crate::format::{Digits, real};
 use crate::linalg::conjugate::pair_conjugates;
 use crate::linalg::tolerance::REAL_ROOT;
 use crate::poly::Poly;
@@ -38,6 +41,90 @@ pub struct Zpk {
     zeros: Vec<Complex64>,
     poles: Vec<Complex64>,
     gain: f64,
+}
+
+/// The factors of roots sorted as [`Zpk`] keeps them: `s` for a root at the origin,
+/// `(s + 2)` for a real root, `(s^2 + 0.2 s + 1)` for a conjugate pair (MATLAB's `zpk`
+/// display), a repeated factor once with its power; the origin's factors first.
+fn factors(roots: &[Complex64], digits: Digits) -> String {
+    let (origin, rest): (Vec<Complex64>, Vec<Complex64>) =
+        roots.iter().partition(|r| r.norm() == 0.0);
+    let roots: Vec<Complex64> = origin.into_iter().chain(rest).collect();
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < roots.len() {
+        let r = roots[i];
+        let (factor, used) = if r.im == 0.0 {
+            let f = if r.re == 0.0 {
+                "s".to_string()
+            } else {
+                let sign = if r.re < 0.0 { '+' } else { '-' };
+                format!("(s {sign} {})", real(r.re.abs(), digits))
+            };
+            (f, 1)
+        } else {
+            // a pair: (s - z)(s - z̄) = s^2 - 2 Re z s + |z|^2
+            let (b, c) = (-2.0 * r.re, r.norm_sqr());
+            let mid = match b {
+                0.0 => String::new(),
+                b if b < 0.0 => format!(" - {} s", real(-b, digits)),
+                b => format!(" + {} s", real(b, digits)),
+            };
+            (format!("(s^2{mid} + {})", real(c, digits)), 2)
+        };
+        parts.push(factor);
+        i += used.min(roots.len() - i);
+    }
+    let mut out: Vec<String> = Vec::new();
+    let mut k = 0;
+    while k < parts.len() {
+        let n = parts[k..].iter().take_while(|p| **p == parts[k]).count();
+        out.push(if n > 1 {
+            format!("{}^{n}", parts[k])
+        } else {
+            parts[k].clone()
+        });
+        k += n;
+    }
+    out.join(" ")
+}
+
+/// Factored, as MATLAB's `zpk` displays it: the gain and the zeros' factors over the poles'
+/// (`(s + 2)`, `s` for a root at the origin, `(s^2 + 0.2 s + 1)` for a conjugate pair), numbers
+/// as [`Poly`] writes them (`{:.4}`: 4 significant digits, `{:#}` the exact round trip); one
+/// line without poles.
+///
+/// ```
+/// use dynsys::prelude::*;
+/// use dynsys::structure::Zpk;
+/// let c = |re: f64, im: f64| Complex64::new(re, im);
+/// // fin servo with La neglected, K = 1 (4-S-2)
+/// let g = Zpk::new(&[], &[c(0.0, 0.0), c(-361.2, 0.0)], 4500.0)?;
+/// assert_eq!(g.to_string(), "    4500\n-------------\ns (s + 361.2)");
+/// // 0.1² + 0.995² = 1.000025
+/// let h = Zpk::new(&[c(-1.0, 0.0)], &[c(-0.1, 0.995), c(-0.1, -0.995), c(-2.0, 0.0)], 2.0)?;
+/// assert_eq!(h.to_string().lines().last(), Some("(s + 2) (s^2 + 0.2 s + 1.000025)"));
+/// assert_eq!(format!("{h:.3}").lines().last(), Some("(s + 2) (s^2 + 0.2 s + 1)"));
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+impl fmt::Display for Zpk {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let digits = Digits::of(f);
+        let z = factors(&self.zeros, digits);
+        let num = match (z.is_empty(), self.gain) {
+            (true, k) => real(k, digits),
+            (false, 1.0) => z,
+            (false, -1.0) => format!("-{z}"),
+            (false, k) => format!("{} {z}", real(k, digits)),
+        };
+        let den = factors(&self.poles, digits);
+        if den.is_empty() {
+            return f.write_str(&num);
+        }
+        let w = num.chars().count().max(den.chars().count());
+        let centre = |s: &str| format!("{}{s}", " ".repeat((w - s.chars().count()) / 2));
+        write!(f, "{}\n{}\n{}", centre(&num), "-".repeat(w), centre(&den))
+    }
 }
 
 impl Zpk {
