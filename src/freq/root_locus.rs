@@ -62,6 +62,8 @@ pub struct AxisCrossing {
     /// The crossing point `jω` (rad/s; 0 for a real root through the origin); in discrete time
     /// the point `e^{jωTs}` (0 at `z = 1`, `π/Ts` at `z = −1`).
     pub w: f64,
+    /// The crossing point itself (with `Im ≥ 0`): `jω`, in discrete time `e^{jωTs}`.
+    pub point: Complex64,
 }
 
 /// A root locus (see [`root_locus`]).
@@ -395,6 +397,10 @@ fn breakaway_points(g: &TransferFunction) -> Result<Vec<BreakPoint>> {
 fn axis_crossings<M: FrequencyDomain + ?Sized>(l: &M) -> Result<Vec<AxisCrossing>> {
     let ch = l.freq_model()?.siso("root_locus")?;
     let m = margins_of(&ch)?;
+    let point = |w: f64| match ch.sample_time() {
+        Some(ts) => Complex64::from_polar(1.0, w * ts),
+        None => Complex64::new(0.0, w),
+    };
     let mut out: Vec<AxisCrossing> = m
         .phase_crossovers
         .iter()
@@ -402,6 +408,7 @@ fn axis_crossings<M: FrequencyDomain + ?Sized>(l: &M) -> Result<Vec<AxisCrossing
         .map(|c| AxisCrossing {
             gain: c.gain_margin,
             w: c.w,
+            point: point(c.w),
         })
         .collect();
     out.sort_by(|a, b| a.gain.total_cmp(&b.gain));

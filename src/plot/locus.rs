@@ -128,10 +128,16 @@ impl RootLocusPlot {
             .map(|b| (b.s, format!("K = {:.4}", number(b.gain))))
             .collect();
         for c in &rl.crossings {
-            let text = format!("K = {:.4} (axis)", number(c.gain));
-            special.push((Complex64::new(0.0, c.w), text.clone()));
-            if c.w != 0.0 {
-                special.push((Complex64::new(0.0, -c.w), String::new()));
+            // on the imaginary axis, or on the unit circle for a discrete loop
+            let place = if c.point.re == 0.0 {
+                "axis"
+            } else {
+                "unit circle"
+            };
+            let text = format!("K = {:.4} ({place})", number(c.gain));
+            special.push((c.point, text.clone()));
+            if c.point.im != 0.0 {
+                special.push((c.point.conj(), String::new()));
             }
         }
         self.loci.push(Locus {

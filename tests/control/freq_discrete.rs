@@ -194,6 +194,7 @@ fn what_python_control_misses_is_found() {
     assert_eq!(rl.crossings.len(), 1);
     assert_eq!((rl.crossings[0].gain, rl.crossings[0].w), (4.0, PI / 0.1));
     assert_eq!(rl.stable_gains, vec![(0.0, 4.0)]);
+    assert!((rl.crossings[0].point + 1.0).norm() < 1e-15); // the branch leaves at z = -1
     // the sampled fin servo: python-control finds no gain crossover at all
     let case = by_name("fin_servo_K2_zoh_0.5ms");
     assert!(fs(&case["pc"]["all"]["wgc"]).is_empty());
