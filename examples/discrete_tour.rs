@@ -197,7 +197,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n_w = if fast { 200 } else { 800 };
     // up to 0.97 of Nyquist: Tustin's zeros at z = −1 send |G| to 0 at Nyquist itself
     let w = dynsys::analysis::logspace(2.0, (0.97 * nyquist).log10(), n_w);
-    let lw: Vec<f64> = w.iter().map(|w| w.log10()).collect();
     let db = |g: &[Complex64]| -> Vec<f64> { g.iter().map(|z| 20.0 * z.norm().log10()).collect() };
     let peak = |g: &[Complex64]| -> f64 {
         let (mut best, mut at) = (0.0, 0.0);
@@ -240,19 +239,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "  Tustin maps w to (2/Ts) atan(w Ts / 2): the peak at {w_peak:.1} rad/s lands at \
          {warped:.1} rad/s; prewarping at {w_peak:.1} rad/s puts it back"
     );
-    let curves: Vec<(Vec<f64>, String)> = bode.iter().map(|(n, g)| (db(g), n.clone())).collect();
-    let series: Vec<Series> = curves
-        .iter()
-        .map(|(y, l)| Series::new(l.clone(), &lw, y))
-        .collect();
-    plot(
-        &dir,
-        "tustin_warping.svg",
+    // on a logarithmic frequency axis, the resonance and Nyquist marked
+    let mut warping = dynsys::plot::Plot::new(
         "fin servo loop K = 100 sampled at 500 Hz: |G| up to Nyquist (1571 rad/s)",
-        "log10 w [rad/s]",
-        "|G| [dB]",
-        &series,
-    )?;
+    )
+    .x_label("frequency w [rad/s]")
+    .y_label("|G| [dB]")
+    .log_x();
+    for (name, g) in &bode {
+        warping = warping.line(name.clone(), &w, &db(g));
+    }
+    warping
+        .vline(w_peak, format!("resonance {w_peak:.0} rad/s"))
+        .save_svg(dir.join("tustin_warping.svg"))?;
 
     // --------------------------------------------- the zoh stepper against RK4, stiff
     let stiff = DcMotor::new(DcMotorParams {
