@@ -10,6 +10,7 @@ mod common {
 
 mod bad_input;
 mod chapter;
+mod display;
 mod hostile;
 mod properties;
 mod reference;

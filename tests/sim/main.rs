@@ -16,6 +16,7 @@ mod common {
 mod alloc;
 mod batch;
 mod core;
+mod display;
 mod hostile;
 mod hostile_props;
 mod inputs;
