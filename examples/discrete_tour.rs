@@ -304,10 +304,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (t, e)
     };
     let rk4_stable = Rk4::new(2e-4)?.step_response(&stiff, 0, t_end)?;
-    let rk4_past = Rk4::new(3e-4)?.step_response(&stiff, 0, 0.03)?;
+    // beyond RK4's stability region (h |lambda| = 3.0 > 2.785) the run is refused, naming the
+    // mode and the largest stable step
+    let rk4_past = Rk4::new(3e-4)?.step_response(&stiff, 0, 0.03);
+    if let Err(e) = &rk4_past {
+        println!("  RK4 at h = 0.3 ms is refused: {e}");
+    }
     let (tz, ez) = error_of(&zoh, h);
     let (ts2, es2) = error_of(&rk4_stable, 2e-4);
-    let (ts3, es3) = error_of(&rk4_past, 3e-4);
+    let past = rk4_past.as_ref().ok().map(|r| error_of(r, 3e-4));
     let (tx, ty) = (
         common::thin(truth.times(), 800),
         common::thin(truth.output(0), 800),
@@ -341,8 +346,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &[
             Series::new("Zoh h = 1 ms (h |lambda| = 9.9)", &tz, &ez),
             Series::new("RK4 h = 0.2 ms (h |lambda| = 2.0)", &ts2, &es2),
-            Series::new("RK4 h = 0.3 ms (h |lambda| = 3.0: unstable)", &ts3, &es3),
-        ],
+        ]
+        .into_iter()
+        .chain(
+            past.as_ref()
+                .map(|(t, e)| Series::new("RK4 h = 0.3 ms (h |lambda| = 3.0: unstable)", t, e)),
+        )
+        .collect::<Vec<_>>(),
     )?;
 
     // d2c brings the sampled motor back
@@ -353,7 +363,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("\npictures: {}", dir.display());
     println!(
         "summary: Zoh at h = 1 ms (h|lambda| = {:.0}) follows the stiff motor to {:.0e} of its \
-         speed where RK4 runs away; the sampled fin-servo loop (K = 10) {}; Tustin at 500 Hz \
+         speed where RK4 is refused (its step unstable); the sampled fin-servo loop (K = 10) {}; Tustin at 500 Hz \
          moves the K = 100 resonance from {w_peak:.0} to {warped:.0} rad/s, prewarping puts it \
          back",
         h * fastest,

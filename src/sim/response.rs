@@ -359,7 +359,7 @@ impl Response {
     ///
     /// # Errors
     /// [`Error::Invalid`] when the model has no steady state: a pole off the origin with
-    /// `Re p >= 0` (it grows or oscillates for ever), or an output that integrates the step
+    /// `Re p >= 0` (in discrete time `|z| >= 1`: it grows or oscillates for ever), or an output that integrates the step
     /// (a dc gain of ±∞); as [`StateSpace::dc_gain`] otherwise.
     pub fn steady_state(&self, output: usize) -> Result<Option<f64>> {
         crate::error::check_index("output", output, self.n_outputs)?;
@@ -367,11 +367,14 @@ impl Response {
             return Ok(None);
         };
         if s.check_poles
-            && let Some(p) = s
-                .model
-                .poles()?
-                .into_iter()
-                .find(|p| p.re >= 0.0 && (p.re != 0.0 || p.im != 0.0))
+            && let Some(p) = s.model.poles()?.into_iter().find(|p| {
+                // an integrator (s = 0, z = 1) shows in the dc gain instead
+                if s.model.is_discrete() {
+                    p.norm() >= 1.0 && (p.re != 1.0 || p.im != 0.0)
+                } else {
+                    p.re >= 0.0 && (p.re != 0.0 || p.im != 0.0)
+                }
+            })
         {
             return Err(Error::Invalid {
                 what: format!(
