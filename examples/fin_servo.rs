@@ -102,7 +102,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         pz = pz.add(label(k), &poles, &[]);
     }
-    let w = logspace(0.0, 5.0, 600);
+    let w = logspace(0.0, 5.0, 600)?;
     let written = [
         steps.save_svg(dir.join("steps.svg"))?,
         k100.difference(0, "θy, La neglected − third order (rad)")

@@ -87,8 +87,8 @@
 #![forbid(unsafe_code)]
 
 // in the order the files build on each other (no file imports one above it):
-// format <- error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis,
-//       discrete
+// format <- error <- limits <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect
+//       <- analysis, discrete
 //       <- structure <- sim
 //       <- design, linearize, delay, connect, sfg <- freq (needs DelayedSystem) <- models, units
 //       <- plot (feature `plot`: draws freq, sim and analysis results), guide (docs only)
@@ -103,6 +103,7 @@ pub mod format;
 pub mod freq;
 pub mod guide;
 mod interconnect;
+pub mod limits;
 mod linalg;
 pub mod linearize;
 mod lti;

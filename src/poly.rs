@@ -28,11 +28,30 @@ use crate::linalg::tolerance::{REAL_ROOT, rounding_bound};
 /// assert_eq!(p.eval(1.0), 1.0 + 361.2 + 4500.0);
 /// # Ok::<(), dynsys::Error>(())
 /// ```
+///
+/// Deserialisation (feature `serde`) goes through [`Poly::new`] (finite coefficients, leading
+/// zeros trimmed, `[]` the zero polynomial).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawPoly"))]
 pub struct Poly {
     /// Highest power first; never empty; first entry non-zero unless the polynomial is zero.
     coeffs: Vec<f64>,
+}
+
+/// A [`Poly`] as serialised, validated by [`Poly::new`] on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawPoly {
+    coeffs: Vec<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawPoly> for Poly {
+    type Error = Error;
+    fn try_from(r: RawPoly) -> Result<Poly> {
+        Poly::new(&r.coeffs)
+    }
 }
 
 impl Poly {
@@ -188,12 +207,19 @@ impl Poly {
         Poly::from_vec_unchecked(self.coeffs.iter().map(|c| c * k).collect())
     }
 
-    /// The monic polynomial (leading coefficient 1); the zero polynomial stays zero.
+    /// The monic polynomial (leading coefficient 1); the zero polynomial stays zero. A
+    /// subnormal leading coefficient is divided by directly (its reciprocal overflows); where
+    /// the monic coefficients themselves overflow they are infinite, as `f64` arithmetic gives.
     pub fn monic(&self) -> Poly {
         if self.is_zero() {
-            self.clone()
+            return self.clone();
+        }
+        let lead = self.leading();
+        let k = 1.0 / lead;
+        if k.is_finite() {
+            self.scale(k)
         } else {
-            self.scale(1.0 / self.leading())
+            Poly::from_vec_unchecked(self.coeffs.iter().map(|c| c / lead).collect())
         }
     }
 
@@ -245,15 +271,21 @@ impl Poly {
 
     /// The roots, each with its multiplicity (complex conjugate pairs for complex roots).
     ///
-    /// Degree 1 and 2 use closed forms written the numerically stable way (no cancellation in
-    /// the quadratic formula). Higher degrees: roots at the origin are taken out exactly, then the
-    /// eigenvalues of the balanced companion matrix (nalgebra's real Schur form) are refined by
-    /// a few Newton steps on the polynomial, each step kept only if it reduces |p(r)|.
+    /// Roots at the origin are taken out exactly. Then the variable is scaled, `s = σ t` with σ
+    /// a power of two near the geometric mean of the roots' magnitudes (exact), so that
+    /// coefficients over a wide range do not cost the small roots. Degree 1 and 2 use closed
+    /// forms written the numerically stable way (no cancellation in the quadratic formula).
+    /// Higher degrees: the eigenvalues of the balanced companion matrix (real Schur form),
+    /// refined by Newton steps on the polynomial; should a root's backward error
+    /// `|p(r)| / Σ |c_k| |r|^k` exceed `16 (n + 1) ε` (the companion matrix of
+    /// `s³ + 1e32 s² + 1e32 s + 1e32` loses `−½ ± 0.87j` next to `−1e32`), all roots come
+    /// from Aberth's iteration started on the circles of the Newton polygon. Every root
+    /// returned has a backward error within `16 (n + 1) ε`.
     ///
     /// # Errors
     /// [`Error::NonFinite`] for non-finite coefficients, [`Error::Invalid`] for the zero
-    /// polynomial (every number is a root) and when dividing by the leading coefficient
-    /// overflows, [`Error::NotConverged`] if the eigenvalue iteration fails.
+    /// polynomial (every number is a root) and when a root lies beyond the range of f64,
+    /// [`Error::NotConverged`] if no method gives every root a small backward error.
     ///
     /// ```
     /// use dynsys::Poly;

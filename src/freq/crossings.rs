@@ -115,7 +115,7 @@ impl Scan {
             }
             let next = top * 10.0;
             base.extend(
-                crate::analysis::logspace(top.log10(), next.log10(), 101)
+                crate::analysis::log_points(top.log10(), next.log10(), 101)
                     .into_iter()
                     .skip(1),
             );
@@ -128,7 +128,7 @@ impl Scan {
                     break;
                 }
                 let next = bottom / 10.0;
-                let mut low = crate::analysis::logspace(next.log10(), bottom.log10(), 101);
+                let mut low = crate::analysis::log_points(next.log10(), bottom.log10(), 101);
                 low.pop();
                 low.extend(base);
                 base = low;

@@ -8,7 +8,6 @@ use super::geometry::interpolate;
 use super::line::{SIZE_TWO_PANELS, write_svg};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle};
-use crate::analysis::logspace;
 use crate::error::{Error, Result};
 use crate::format::number;
 use crate::freq::{Bode, FrequencyDomain, Margins, bode, frequency_grid, stability_margins};
@@ -148,13 +147,21 @@ impl BodePlot {
             let density = (w.len().max(2) - 1) as f64 / (hi / lo).log10().max(1e-3);
             let points = |a: f64, b: f64| ((b / a).log10() * density).ceil() as usize;
             if want_lo < lo {
-                let mut below = logspace(want_lo.log10(), lo.log10(), points(want_lo, lo) + 1);
+                let mut below = crate::analysis::log_points(
+                    want_lo.log10(),
+                    lo.log10(),
+                    points(want_lo, lo) + 1,
+                );
                 below.pop();
                 below.extend_from_slice(&w);
                 w = below;
             }
             if want_hi > hi {
-                let above = logspace(hi.log10(), want_hi.log10(), points(hi, want_hi) + 1);
+                let above = crate::analysis::log_points(
+                    hi.log10(),
+                    want_hi.log10(),
+                    points(hi, want_hi) + 1,
+                );
                 w.extend(above.into_iter().skip(1));
             }
         }

@@ -79,7 +79,7 @@ fn hankel_singular_values_match_slicot() {
 /// max over ω of |G(jω) − H(jω)| (largest entry) on a logarithmic grid of 400 points from
 /// 1e-3 to 1e3 rad/s: a lower estimate of ‖G − H‖∞.
 fn hinf_estimate(g: &StateSpace, h: &StateSpace) -> f64 {
-    let w = logspace(-3.0, 3.0, 400);
+    let w = logspace(-3.0, 3.0, 400).unwrap();
     let (gr, hr) = (g.freq_response(&w), h.freq_response(&w));
     gr.iter()
         .zip(&hr)

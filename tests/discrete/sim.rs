@@ -299,7 +299,7 @@ fn the_holds_share_the_run_surface() {
     ));
     assert!(matches!(
         sim.initial_response(&g, &[0.0], 1.0),
-        Err(Error::DimensionMismatch { .. })
+        Err(Error::LengthMismatch { .. })
     ));
     assert!(Zoh::new(0.0).is_err() && Foh::new(f64::NAN).is_err());
 }

@@ -12,7 +12,7 @@ fn fin_loop() -> TransferFunction {
 
 #[test]
 fn a_bode_plot_has_both_panels_every_system_and_clean_decades() {
-    let w = logspace(-1.0, 4.0, 300);
+    let w = logspace(-1.0, 4.0, 300).unwrap();
     let l = fin_loop();
     let svg = BodePlot::new("fin servo loop")
         .transfer_function("K = 1", &l, &w)
@@ -46,7 +46,7 @@ fn margins_are_marked_with_their_values() {
     let wgc = (2f64.powf(2.0 / 3.0) - 1.0).sqrt();
     let pm = 180.0 - 3.0 * wgc.atan().to_degrees();
     let svg = BodePlot::new("margins")
-        .transfer_function("L", &l, &logspace(-2.0, 2.0, 400))
+        .transfer_function("L", &l, &logspace(-2.0, 2.0, 400).unwrap())
         .margins(MarginMarks {
             gain_margin: 4.0,
             phase_margin: pm,
@@ -131,7 +131,7 @@ fn a_nyquist_plot_of_a_model_carries_the_criterion_count() {
 fn margins_without_a_crossover_draw_nothing() {
     let l = fin_loop();
     let svg = BodePlot::new("no phase crossover")
-        .transfer_function("L", &l, &logspace(0.0, 3.0, 100))
+        .transfer_function("L", &l, &logspace(0.0, 3.0, 100).unwrap())
         .margins(MarginMarks {
             gain_margin: f64::INFINITY,
             phase_margin: f64::NAN,
@@ -150,7 +150,7 @@ fn margins_without_a_crossover_draw_nothing() {
 #[test]
 fn a_nyquist_plot_marks_minus_one_and_mirrors_the_curve() {
     let l = TransferFunction::new(&[2.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
-    let w = logspace(-2.0, 2.0, 300);
+    let w = logspace(-2.0, 2.0, 300).unwrap();
     let svg = NyquistPlot::new("Nyquist")
         .transfer_function("L", &l, &w)
         .to_svg()

@@ -17,5 +17,7 @@ mod alloc;
 mod batch;
 mod core;
 mod display;
+mod hostile;
+mod hostile_props;
 mod inputs;
 mod reference;
