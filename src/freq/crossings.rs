@@ -186,8 +186,9 @@ fn refine(
     if (smooth && delay_ok)
         || depth >= SCAN_BISECTIONS
         || w.len() >= SCAN_MAX_SAMPLES
-        || m <= a
-        || m >= b
+        // also stops at a NaN end or midpoint: every comparison with NaN is false, and a
+        // bisection that never pushes a sample would run all 2^SCAN_BISECTIONS branches
+        || !(m > a && m < b)
     {
         if b > a {
             w.push(b);
@@ -510,5 +511,22 @@ mod tests {
         let g = level_crossings(&ch, &scan, 1.0);
         assert_eq!(g.len(), 1);
         assert!((ch.at(g[0]).norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bisection_stops_at_a_nan_end() {
+        // a NaN end once made every comparison false and the bisection ran 2^30 branches
+        // without pushing a sample (found by the hostile-model property test)
+        let calls = std::cell::Cell::new(0usize);
+        let f = |_: f64| {
+            calls.set(calls.get() + 1);
+            Complex64::new(1.0, 0.0)
+        };
+        let (mut w, mut v) = (vec![0.0], vec![Complex64::new(1.0, 0.0)]);
+        let one = Complex64::new(1.0, 0.0);
+        refine(&f, (0.0, one), (f64::NAN, one), 1.0, 0, &mut w, &mut v);
+        refine(&f, (f64::NAN, one), (1.0, one), 1.0, 0, &mut w, &mut v);
+        assert_eq!(calls.get(), 0);
+        assert!(w.iter().all(|w| !w.is_nan()), "{w:?}");
     }
 }
