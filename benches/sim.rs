@@ -1,6 +1,7 @@
 //! Criterion benches of the RK4 core, each next to its hand-written limit (see
-//! `benches/cases/mod.rs`). Quick runs: `cargo bench --bench sim -- --warm-up-time 1
-//! --measurement-time 2`. For a table with ratios, `cargo run --release --example bench_report`.
+//! `benches/cases/mod.rs`); they need the feature `bench`. Quick runs:
+//! `cargo bench --features bench --bench sim -- --warm-up-time 1 --measurement-time 2`.
+//! For a table with ratios, `cargo run --release --example bench_report`.
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
