@@ -3,8 +3,6 @@
 //! exact Jacobian of the closed loop is `A − B K`, regulation from a disturbed start, agreement
 //! with the linear closed loop for small disturbances, and no allocation per step).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::f64::consts::PI;
 
 use dynsys::design::{StateFeedback, lqr, place, state_feedback};
@@ -13,36 +11,7 @@ use dynsys::models::pendulum::Pendulum;
 use dynsys::prelude::*;
 use nalgebra::dmatrix;
 
-/// Counts heap allocations per thread (tests run in parallel), for the allocation test below;
-/// the only global allocator of this test binary.
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocs_of(f: impl FnOnce()) -> usize {
-    let before = ALLOCS.with(|c| c.get());
-    f();
-    ALLOCS.with(|c| c.get()) - before
-}
+use crate::common::alloc::allocs_of;
 
 #[test]
 fn state_feedback_equals_the_general_feedback_interconnection() {

@@ -7,13 +7,14 @@
 //! forms and the chapter's fin servo. Files are prefixed by topic (`structure_`, `design_`,
 //! `freq_`).
 //!
-//! `design_feedback.rs` installs this binary's one `#[global_allocator]` (a per-thread
-//! counting wrapper of the system allocator) for its allocation test.
+//! `common/alloc.rs` installs this binary's one `#[global_allocator]` (a per-thread counting
+//! wrapper of the system allocator) for the allocation test of `design_feedback.rs`.
 
 /// The files of `tests/common/` this suite uses (each suite lists its own, so no helper is
 /// dead code in it).
 #[path = "../common"]
 mod common {
+    pub mod alloc;
     pub mod json;
     pub mod proptest_config;
 }

@@ -2,64 +2,10 @@
 //! recursion: with a counting global allocator, the allocations of a run do not depend on its
 //! number of steps (fixed-size and general steppers, reused responses and streams), and
 //! reusing a response of the right size allocates the same as streaming.
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use dynsys::prelude::*;
 
-struct Counting;
-
-thread_local! {
-    // per thread, so tests running in parallel do not count each other's allocations
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn bump() {
-    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        bump();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        bump();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocs_of(f: impl FnOnce()) -> usize {
-    let before = ALLOCS.with(|c| c.get());
-    f();
-    ALLOCS.with(|c| c.get()) - before
-}
-
-/// A stable chain of `n` states, `m` inputs, `p` outputs.
-fn system(n: usize, m: usize, p: usize) -> StateSpace {
-    let a = DMatrix::from_fn(n, n, |i, j| {
-        if i == j {
-            -1.0
-        } else if j == i + 1 {
-            0.5
-        } else {
-            0.0
-        }
-    });
-    StateSpace::new(
-        a,
-        DMatrix::from_element(n, m, 1.0),
-        DMatrix::from_element(p, n, 1.0),
-        DMatrix::zeros(p, m),
-    )
-    .unwrap()
-}
+use crate::common::alloc::allocs_of;
+use crate::common::chain::chain as system;
 
 /// Allocations of a run of `t_end` into a response reused (sized by a first run), and of a
 /// streamed run.
