@@ -345,8 +345,9 @@ struct Fixed<const N: usize, const M: usize, const P: usize> {
     u0: SVector<f64, M>,
 }
 
-/// `src` as a fixed-size matrix (the caller guarantees the sizes match).
-fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
+/// `src` as a fixed-size matrix (the caller guarantees the sizes match); also the exact holds'
+/// fixed-size stepper's (`recursion.rs`).
+pub(super) fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
     SMatrix::<f64, R, C>::from_fn(|i, j| src[(i, j)])
 }
 

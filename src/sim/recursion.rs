@@ -13,6 +13,7 @@ use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use super::driver::{Stepper, drive, first_non_finite};
 use super::grid::Grid;
 use super::input::Input;
+use super::lti::fixed;
 use super::plumbing::{Sink, Start};
 use crate::error::Result;
 use crate::ss::StateSpace;
@@ -78,11 +79,6 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
         None => sizes!(false),
         Some(_) => sizes!(true),
     }
-}
-
-/// `src` as a fixed-size matrix (the caller guarantees the sizes match).
-fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
-    SMatrix::<f64, R, C>::from_fn(|i, j| src[(i, j)])
 }
 
 /// Fixed-size stepper: N states, M inputs, P outputs; `FOH` adds the term `Γ1 u(t + dt)`.
