@@ -7,11 +7,17 @@
 //! `tests/proptest-regressions/<module>.txt` instead: one file for the `properties.rs` of three
 //! suites, and none of the committed files.
 
-use proptest::test_runner::{Config, FileFailurePersistence};
+use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
 
-/// `Config::with_cases(cases)`, with failures persisted next to the source file.
+/// The seed of every property's random cases: CI runs the same cases every time, so a red run
+/// is reproducible (change it to explore new cases locally).
+const SEED: u64 = 0x00D1_5C0F_FEE5;
+
+/// `Config::with_cases(cases)`, with failures persisted next to the source file and the cases
+/// drawn from [`SEED`].
 pub fn with_cases(cases: u32) -> Config {
     Config {
+        rng_seed: RngSeed::Fixed(SEED),
         failure_persistence: Some(Box::new(FileFailurePersistence::WithSource(
             "proptest-regressions",
         ))),
