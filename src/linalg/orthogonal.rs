@@ -4,7 +4,7 @@
 
 use nalgebra::{ComplexField, DMatrix};
 
-use super::tolerance::MATRIX_RANK;
+use super::tolerance::{MATRIX_RANK, jacobi_orthogonal};
 
 /// `(Q, R)` with `M = Q R`, `Q` square unitary (n×n) and `R` n×k upper trapezoidal, for any
 /// shape of `M` (n×k). nalgebra's QR gives the thin `Q` (n×min(n, k)); padding `M` with zero
@@ -69,12 +69,27 @@ pub(crate) fn singular_values<T: ComplexField<RealField = f64> + Copy>(
 /// tolerance. By the one-sided Jacobi method on the columns of `Mᵀ` ([`jacobi`]): nalgebra's
 /// SVD with singular vectors returns wrong decompositions for some rank-deficient inputs
 /// (a 3×2 matrix of rank 1 came back with `‖U Σ Vᵀ − M‖ = 0.25 ‖M‖`; nalgebra issue #1172),
-/// and rank decisions on rank-deficient blocks are this function's whole purpose. `None` if an
-/// entry is not finite or the sweeps do not converge.
+/// and rank decisions on rank-deficient blocks are this function's whole purpose. A tall M
+/// (n > k) is first reduced by Householder QR, `M = Q [R; 0]`, and the Jacobi method works on
+/// the k×k R: on the wide `Mᵀ` directly, the n − k columns that must vanish are left as
+/// rounding noise that rotations against one another never settle (a 2×14 `Bᵀ` of a model in
+/// parallel with itself exhausted the sweeps). `None` if an entry is not finite or the sweeps
+/// do not converge.
 pub(crate) fn left_singular(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>)> {
-    let n = m.nrows();
+    let (n, k) = m.shape();
     if n == 0 {
         return Some((DMatrix::zeros(0, 0), Vec::new()));
+    }
+    if n > k {
+        if m.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let (mut q, r) = full_qr(m);
+        let (ur, mut s) = left_singular(&r.rows(0, k).into_owned())?;
+        let lead = q.columns(0, k) * ur;
+        q.columns_mut(0, k).copy_from(&lead);
+        s.resize(n, 0.0);
+        return Some((q, s));
     }
     let (g, w) = jacobi(&m.transpose())?;
     // Mᵀ W = G with orthogonal columns: Wᵀ M = Gᵀ, rows of norms ‖gⱼ‖
@@ -131,7 +146,7 @@ pub(crate) fn full_svd(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, Vec<f64>, DMat
 }
 
 /// One-sided Jacobi (Hestenes): plane rotations of the columns of M (r×c) until every pair is
-/// orthogonal to `ε` relative (columns below `ε ‖M‖_F` count as zero); returns `(M V, V)`, V c×c orthogonal (a product of rotations).
+/// orthogonal to `r ε` relative ([`jacobi_orthogonal`]) (columns below `ε ‖M‖_F` count as zero); returns `(M V, V)`, V c×c orthogonal (a product of rotations).
 /// The columns of `M V` are orthogonal; their norms are the singular values. At most
 /// [`JACOBI_SWEEPS`] sweeps.
 fn jacobi(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
@@ -144,6 +159,7 @@ fn jacobi(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
     // a column below ε ‖M‖_F is zero to working precision: its direction is rounding noise, and
     // rotating it against the others would never settle (a wide M has c − r such columns)
     let negligible = (f64::EPSILON * m.norm()).powi(2);
+    let orthogonal = jacobi_orthogonal(r);
     for _ in 0..JACOBI_SWEEPS {
         let mut rotated = false;
         for p in 0..c {
@@ -158,7 +174,7 @@ fn jacobi(m: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
                 if gamma == 0.0
                     || alpha <= negligible
                     || beta <= negligible
-                    || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
+                    || gamma.abs() <= orthogonal * (alpha * beta).sqrt()
                 {
                     continue;
                 }
@@ -231,6 +247,69 @@ mod tests {
         let (uu, ss, v) = svd(&m).unwrap();
         let back = uu.columns(0, 1) * ss[0] * v.column(0).transpose();
         assert!((back - &m).norm() < 1e-15 * m.norm());
+    }
+
+    #[test]
+    fn left_singular_vectors_of_a_tall_duplicated_block() {
+        // B = [b; b] of a 7-state, 2-input model in parallel with itself (14×2, rank 2): the
+        // Jacobi method on the wide Bᵀ exhausted its sweeps
+        let b = [
+            -0.531312371484544,
+            0.7665981139164448,
+            -0.06379297943324125,
+            0.2642491156819353,
+            0.9980600789498917,
+            0.5976885078444345,
+            -0.42564188132588177,
+            -0.9637687859379549,
+            -0.1387290251567348,
+            -0.6957944688613706,
+            0.9119125338666254,
+            0.34681094856452965,
+            -0.927114541846386,
+            -0.936143532357788,
+        ];
+        let m = DMatrix::from_fn(14, 2, |i, j| b[2 * (i % 7) + j]);
+        let (u, s) = left_singular(&m).unwrap();
+        assert_eq!((u.shape(), s.len()), ((14, 14), 14));
+        assert!((u.transpose() * &u - DMatrix::identity(14, 14)).norm() < 1e-14);
+        let ut_m = u.transpose() * &m;
+        assert!(ut_m.rows(2, 12).norm() < 1e-15 * m.norm(), "{ut_m}");
+        // σ of [b; b] is √2 σ of b; the singular values of a 2-column matrix from its Gram matrix
+        let g = m.transpose() * &m;
+        let (tr, det) = (g[(0, 0)] + g[(1, 1)], g.determinant());
+        let disc = (tr * tr / 4.0 - det).sqrt();
+        let (s1, s2) = ((tr / 2.0 + disc).sqrt(), (tr / 2.0 - disc).sqrt());
+        assert!(
+            (s[0] - s1).abs() < 1e-14 * s1 && (s[1] - s2).abs() < 1e-13 * s1,
+            "{s:?}"
+        );
+        assert!(s[2..].iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn jacobi_settles_on_a_nearly_triangular_block() {
+        // a staircase block whose first rotation leaves |gᵀh| just above ε ‖g‖ ‖h‖
+        let m = DMatrix::from_column_slice(
+            2,
+            2,
+            &[
+                1.371817216003377,
+                0.7403057001667948,
+                6.938893903907228e-17,
+                1.0419471779013285,
+            ],
+        );
+        let (u, s) = left_singular(&m.transpose()).unwrap();
+        // singular values of a 2×2 from its trace and determinant
+        let g = m.transpose() * &m;
+        let (tr, det) = (g.trace(), m.determinant().abs());
+        let s1 = ((tr + 2.0 * det).sqrt() + (tr - 2.0 * det).sqrt()) / 2.0;
+        assert!(
+            (s[0] - s1).abs() < 4.0 * f64::EPSILON * s1
+                && (s[1] - det / s1).abs() < 4.0 * f64::EPSILON * s1
+        );
+        assert!((u.transpose() * &u - DMatrix::identity(2, 2)).norm() < 1e-15);
     }
 
     #[test]

@@ -51,6 +51,14 @@ pub(crate) const MATRIX_RANK: f64 = 1.0;
 /// (`1e-16` relative), while an asymmetry a user typed is far larger.
 pub(crate) const SYMMETRY: f64 = 1e-10;
 
+/// One-sided Jacobi SVD: two columns `g, h` of an r-row matrix count as orthogonal when
+/// `|gᵀh| ≤ r ε ‖g‖ ‖h‖`, the rounding bound of the r-term dot product that measures it. The
+/// bare `ε ‖g‖ ‖h‖` is below that rounding: a 2×2 block `[[1.37, 6.9e-17], [0.74, 1.04]]` was
+/// rotated back and forth for all the sweeps. (LAPACK's `dgesvj` uses `√r ε`.)
+pub(crate) fn jacobi_orthogonal(rows: usize) -> f64 {
+    rows.max(1) as f64 * f64::EPSILON
+}
+
 /// Rank decisions of the controllability / observability staircase (the Kalman decomposition
 /// by orthogonal transformations): a singular value of a staircase block counts as zero when
 /// it is at most `max(n², 16 n) ε ‖[A, B]‖_F`. `n² ε` is SLICOT's default (`TOLDEF` of
@@ -60,6 +68,22 @@ pub(crate) const SYMMETRY: f64 = 1e-10;
 pub(crate) fn staircase_tolerance(n: usize, norm: f64) -> f64 {
     let n = n as f64;
     (n * n).max(ROUNDING_FACTOR * n) * f64::EPSILON * norm
+}
+
+/// The rank tolerance of a staircase step after the first: the base tolerance
+/// [`staircase_tolerance`] grown by `‖[A, B]‖_F / σ_prev`, where `σ_prev` is the smallest
+/// singular value the previous step kept. That step's basis is the range of a block whose
+/// smallest kept singular value is `σ_prev`, so rounding of size `tol` tilts it by an angle up to
+/// `tol / σ_prev` (Wedin's bound), and the next block — `A` seen through that basis — carries an
+/// error up to `‖A‖ tol / σ_prev`: a block that is exactly zero comes out that large (G in
+/// parallel with itself, where `σ_prev` = 7.8e-3 left 8.2e-13 where the base tolerance was
+/// 1.8e-13, and python-control kept all ten states). Never smaller than the base.
+pub(crate) fn staircase_step_tolerance(base: f64, norm: f64, sigma_prev: f64) -> f64 {
+    if sigma_prev > 0.0 && norm > sigma_prev {
+        base * (norm / sigma_prev)
+    } else {
+        base
+    }
 }
 
 /// PBH test per mode: the mode λ is uncontrollable when `σ_min([λI − A, B]) ≤ 2⁻²⁶ ‖[A, B]‖_F`

@@ -5,7 +5,9 @@
 //! The staircase is the reliable test: `rank ctrb(A, B)` is decided on a matrix whose columns
 //! grow like `‖A‖^k` (the dc motor's span ten orders of magnitude), while the staircase
 //! compresses one block at a time with orthogonal transformations, each rank decided by an SVD
-//! against `max(n², 16n) ε ‖[A, B]‖` (SLICOT's default). The PBH test reports, per mode, how far
+//! against `max(n², 16n) ε ‖[A, B]‖` (SLICOT's default) at the first step, grown at later steps
+//! by what rounding of the previous step's basis can leave (see [`controllable_staircase`]).
+//! The PBH test reports, per mode, how far
 //! `[λI − A, B]` is from losing rank.
 //!
 //! Reference: P. Van Dooren, *The generalized eigenstructure problem in linear system theory*,
@@ -17,7 +19,7 @@ use num_complex::Complex64;
 use crate::error::{Error, Result, check_finite};
 use crate::linalg::eigen::eigenvalues;
 use crate::linalg::orthogonal::{left_singular, rank_tolerance, singular_values};
-use crate::linalg::tolerance::{PBH_RANK, staircase_tolerance};
+use crate::linalg::tolerance::{PBH_RANK, staircase_step_tolerance, staircase_tolerance};
 use crate::ss::StateSpace;
 
 /// The controllability matrix `[B, AB, A²B, …, A^{n−1}B]` (n × nm), python-control's
@@ -117,7 +119,9 @@ pub struct Staircase {
     pub n_controllable: usize,
     /// Ranks of the staircase steps (they add up to `n_controllable`).
     pub steps: Vec<usize>,
-    /// The absolute tolerance of the rank decisions.
+    /// The absolute tolerance of the first rank decision. With the default tolerance, each
+    /// later step's is this grown by `‖[A, B]‖_F / σ_prev` (σ_prev the smallest singular value
+    /// the step before kept): the rounding of that step's basis, seen through `A`.
     pub tolerance: f64,
 }
 
@@ -143,7 +147,11 @@ impl Staircase {
 }
 
 /// The controllability staircase of `(A, B)` with the default tolerance
-/// `max(n², 16 n) ε ‖[A, B]‖_F` (see [`Staircase`]).
+/// `max(n², 16 n) ε ‖[A, B]‖_F` at the first step, and at each later step that times
+/// `‖[A, B]‖_F / σ_prev`, where σ_prev is the smallest singular value the previous step kept
+/// (see [`Staircase`]): rounding tilts that step's basis by up to `tol / σ_prev`, and a block
+/// that is exactly zero — the difference of two identical subsystems in parallel — then comes
+/// out as large as `‖A‖ tol / σ_prev`.
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`], [`Error::NonFinite`] for bad matrices;
@@ -160,8 +168,15 @@ impl Staircase {
 /// ```
 pub fn controllable_staircase(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Staircase> {
     check_pair("controllability staircase", a, b, "B")?;
-    let tol = staircase_tolerance(a.nrows(), pair_norm(a, b));
-    staircase(a, b, tol)
+    let norm = pair_norm(a, b);
+    staircase(
+        a,
+        b,
+        StepTolerance::Default {
+            base: staircase_tolerance(a.nrows(), norm),
+            norm,
+        },
+    )
 }
 
 /// [`controllable_staircase`] with a relative tolerance: a singular value of a staircase block
@@ -176,15 +191,42 @@ pub fn controllable_staircase_with(
 ) -> Result<Staircase> {
     crate::error::check_non_negative("staircase tolerance", tol)?;
     check_pair("controllability staircase", a, b, "B")?;
-    staircase(a, b, tol * pair_norm(a, b))
+    staircase(a, b, StepTolerance::Fixed(tol * pair_norm(a, b)))
 }
 
 fn pair_norm(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     (a.norm_squared() + b.norm_squared()).sqrt()
 }
 
-/// The staircase with an absolute tolerance (inputs checked).
-fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Result<Staircase> {
+/// How a staircase step decides its rank.
+#[derive(Clone, Copy)]
+enum StepTolerance {
+    /// The default: the base tolerance at the first step, grown after it by what the previous
+    /// step's basis can be off ([`staircase_step_tolerance`]).
+    Default { base: f64, norm: f64 },
+    /// A caller's absolute tolerance, the same at every step.
+    Fixed(f64),
+}
+
+impl StepTolerance {
+    fn at(self, sigma_prev: Option<f64>) -> f64 {
+        match (self, sigma_prev) {
+            (Self::Default { base, norm }, Some(s)) => staircase_step_tolerance(base, norm, s),
+            (Self::Default { base, .. }, None) => base,
+            (Self::Fixed(t), _) => t,
+        }
+    }
+
+    fn base(self) -> f64 {
+        match self {
+            Self::Default { base, .. } => base,
+            Self::Fixed(t) => t,
+        }
+    }
+}
+
+/// The staircase (inputs checked).
+fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, rule: StepTolerance) -> Result<Staircase> {
     let n = a.nrows();
     let m = b.ncols();
     let mut a = a.clone();
@@ -193,6 +235,7 @@ fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Result<Staircase> 
     let mut steps = Vec::new();
     let mut k = 0;
     let mut prev = 0;
+    let mut sigma_prev = None;
     while k < n {
         // the block to compress: B's rows below k first, then A's columns of the last step
         let (col0, width) = if steps.is_empty() {
@@ -208,6 +251,7 @@ fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Result<Staircase> 
             break;
         }
         let (u, s) = left_singular(&block).ok_or_else(|| not_converged("staircase SVD", n))?;
+        let tol = rule.at(sigma_prev);
         let r = s.iter().filter(|&&v| v > tol).count();
         if r == 0 {
             // the rest is uncontrollable: the block is zero to within the tolerance
@@ -226,6 +270,7 @@ fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Result<Staircase> 
         // what lies below rank r in the compressed block is zero to within the tolerance
         zero_block(&mut a, &mut b, col0, k + r, width, n);
         steps.push(r);
+        sigma_prev = Some(s[r - 1]);
         prev = k;
         k += r;
     }
@@ -235,7 +280,7 @@ fn staircase(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> Result<Staircase> 
         b,
         n_controllable: k,
         steps,
-        tolerance: tol,
+        tolerance: rule.base(),
     })
 }
 

@@ -49,7 +49,10 @@ impl StateSpace {
     /// controllability staircase of `(A, B)` removes the uncontrollable part, then the staircase
     /// of the dual `(A_cᵀ, C_cᵀ)` the unobservable part of the rest. Both use orthogonal
     /// transformations and the default rank tolerance `max(n², 16 n) ε ‖[A, B]‖_F` (SLICOT's
-    /// for `tb01pd`, which python-control calls). D is unchanged.
+    /// for `tb01pd`, which python-control calls) at the first step, grown at each later step by
+    /// `‖[A, B]‖_F / σ_prev` — the rounding the previous step's basis can carry (see
+    /// [`controllable_staircase`](crate::structure::controllable_staircase)); with SLICOT's
+    /// fixed tolerance, G in parallel with itself can keep all 2n states. D is unchanged.
     ///
     /// # Errors
     /// [`Error::NotConverged`] if an SVD or eigenvalue iteration fails.

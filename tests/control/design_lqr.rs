@@ -239,7 +239,11 @@ fn bad_weights_and_unstabilisable_models_are_clear_errors() {
     .unwrap_err();
     match &e {
         Error::Unobservable { pole, what } => {
-            assert!(pole.re == 1.0 && what.contains("detectable"), "{e}")
+            // the mode comes from an orthogonally transformed block: exact to a few ulp
+            assert!(
+                (pole.re - 1.0).abs() <= 4.0 * f64::EPSILON && what.contains("detectable"),
+                "{e}"
+            )
         }
         other => panic!("{other}"),
     }

@@ -32,6 +32,65 @@ fn model(seed: u64, n: usize, m: usize, p: usize) -> StateSpace {
     StateSpace::new(a, b, c, DMatrix::zeros(p, m)).unwrap()
 }
 
+/// minreal of G (n states, m inputs and outputs) in parallel with itself: n states kept, G
+/// itself kept whole, and 2G's frequency response to 1e-9; the reason otherwise.
+fn duplicated_minreal_error(seed: u64, n: usize, m: usize) -> Result<(), String> {
+    let g = model(seed, n, m, m);
+    let kept = g.minreal().map_err(|e| e.to_string())?.system.n_states();
+    if kept != n {
+        return Err(format!("G alone (seed {seed}): {kept} of {n} states kept"));
+    }
+    let min = g
+        .parallel(&g)
+        .unwrap()
+        .minreal()
+        .map_err(|e| e.to_string())?;
+    if min.system.n_states() != n {
+        return Err(format!(
+            "G ‖ G (seed {seed}, n {n}, m {m}): {} states kept",
+            min.system.n_states()
+        ));
+    }
+    for w in [0.01, 0.3, 1.0, 7.0, 100.0] {
+        let s = Complex64::new(0.0, w);
+        let (x, y) = (min.system.eval(s), g.eval(s) * Complex64::new(2.0, 0.0));
+        let err = (&x - &y).norm();
+        if err > 1e-9 * y.norm().max(1e-12) {
+            return Err(format!("seed {seed}, ω = {w}: error {err:e}"));
+        }
+    }
+    Ok(())
+}
+
+/// Models on which minreal of G ‖ G once failed (seeds of [`model`], found by a scan of 10⁵
+/// random models): the staircase's fixed tolerance kept all 2n states — python-control 0.10.2
+/// (slycot `tb01pd`) keeps them too on seven of the first ten — because rounding of a step's
+/// basis, determined by a block with a small singular value, left the next block (exactly zero)
+/// above it; and the Jacobi SVD exhausted its sweeps on a tall duplicated `[b; b]` and on a
+/// nearly triangular 2×2 block.
+#[test]
+fn minreal_of_duplicated_models_that_failed_before() {
+    let cases: [(u64, usize, usize); 12] = [
+        (18036816427627105113, 4, 1),
+        (2213609288845126877, 3, 1),
+        (7542668687916768021, 5, 1),
+        (737869762948347788, 4, 1),
+        (737869762948322371, 3, 1),
+        (1885667171979134817, 4, 1),
+        (2459565876494541040, 4, 1),
+        (17954830898410549002, 4, 1),
+        (9100393743029957981, 5, 1),
+        (737869762948286061, 5, 1),
+        (11068046444225721529, 7, 2),
+        (983826350597841833, 2, 2),
+    ];
+    for (seed, n, m) in cases {
+        if let Err(e) = duplicated_minreal_error(seed, n, m) {
+            panic!("{e}");
+        }
+    }
+}
+
 fn orthogonal(seed: u64, n: usize) -> DMatrix<f64> {
     model(seed ^ 0xABCD, n, n, 1).b().clone().qr().q()
 }
@@ -67,16 +126,9 @@ proptest! {
     /// G in parallel with itself has 2n states and the transfer function 2G: minreal finds the
     /// n duplicated states (their difference is neither driven nor seen) and keeps 2G to 1e-9.
     #[test]
-    fn minreal_of_a_duplicated_model(seed in any::<u64>(), n in 1usize..6) {
-        let g = model(seed, n, 1, 1);
-        let twice = g.parallel(&g).unwrap();
-        let min = twice.minreal().unwrap();
-        prop_assert_eq!(min.system.n_states(), n);
-        for w in [0.01, 0.3, 1.0, 7.0, 100.0] {
-            let s = Complex64::new(0.0, w);
-            let (x, y) = (min.system.eval(s)[(0, 0)], g.eval(s)[(0, 0)] * 2.0);
-            prop_assert!((x - y).norm() <= 1e-9 * y.norm().max(1e-12), "ω = {w}: {x} vs {y}");
-        }
+    fn minreal_of_a_duplicated_model(seed in any::<u64>(), n in 1usize..9, m in 1usize..3) {
+        let err = duplicated_minreal_error(seed, n, m);
+        prop_assert!(err.is_ok(), "{}", err.unwrap_err());
     }
 
     /// Balanced truncation to any order stays within its a-priori bound 2 Σ σ_removed on a
