@@ -51,7 +51,7 @@ impl StateSpace {
     /// transformations and the default rank tolerance `max(n², 16 n) ε ‖[A, B]‖_F` (SLICOT's
     /// for `tb01pd`, which python-control calls) at the first step, grown at each later step by
     /// `‖[A, B]‖_F / σ_prev` — the rounding the previous step's basis can carry (see
-    /// [`controllable_staircase`](crate::structure::controllable_staircase)); with SLICOT's
+    /// [`controllable_staircase`]); with SLICOT's
     /// fixed tolerance, G in parallel with itself can keep all 2n states. D is unchanged.
     ///
     /// # Errors
