@@ -39,7 +39,7 @@ fn mismatch(x: &StateSpace, y: &StateSpace) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     #[test]
     fn series_by_names(

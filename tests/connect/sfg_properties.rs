@@ -39,7 +39,7 @@ fn points() -> Vec<Complex64> {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::heavy(256))]
 
     #[test]
     fn mason_on_a_state_diagram_is_the_transfer_function(
@@ -65,6 +65,11 @@ proptest! {
             }
         }
     }
+
+}
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     #[test]
     fn state_diagram_round_trip(

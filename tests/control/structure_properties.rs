@@ -37,7 +37,7 @@ fn orthogonal(seed: u64, n: usize) -> DMatrix<f64> {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(32))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::SLOW))]
 
     /// The Gramians solve their Lyapunov equations to rounding (relative residual ≤ 1e-12).
     #[test]

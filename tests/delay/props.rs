@@ -10,7 +10,7 @@ fn fact(k: usize) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(48))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn pade_matches_the_factorial_closed_form(
@@ -41,6 +41,11 @@ proptest! {
         }
     }
 
+}
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config::heavy(256))]
+
     #[test]
     fn every_equal_degree_pade_is_stable_all_pass_with_unit_dc_gain(
         log_td in -3.0f64..3.0,
@@ -61,6 +66,11 @@ proptest! {
         let lead = fact(n).powi(2) / (fact(2 * n) * fact(2 * n + 1)) * x.min(1.0).powi(2 * n as i32 + 1);
         prop_assert!(e >= -1e-15 && e <= 1.01 * lead + 1e-15, "{e:e} vs {lead:e}");
     }
+
+}
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::SLOW))]
 
     #[test]
     fn whole_step_delay_shifts_the_response(

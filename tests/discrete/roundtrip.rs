@@ -186,7 +186,7 @@ fn random_stable(n: usize, seed: u64) -> StateSpace {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(48))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::SLOW))]
 
     /// Random stable 2×2 MIMO systems of 1–6 states at a sample time below `1 / |λ|max`:
     /// the round trips reproduce the frequency response to 1e-9 of its peak.

@@ -181,7 +181,7 @@ fn assert_within_fd_bound<D: Dynamics>(model: &D, x: &[f64], u: &[f64], scale: &
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn pendulum_ad_vs_fd(th in -7.0..7.0f64, w in -5.0..5.0f64, u in -3.0..3.0f64) {
@@ -320,7 +320,7 @@ fn output_jacobians_come_from_the_models_outputs() {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(32))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     #[test]
     fn any_state_space_is_its_own_linearisation(

@@ -604,7 +604,7 @@ fn wild_ss() -> impl Strategy<Value = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>,
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(128))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     #[test]
     fn poly_new_and_roots_never_panic(c in wild_vec(7)) {

@@ -216,7 +216,7 @@ fn rand_ss(max_n: usize) -> impl Strategy<Value = StateSpace> {
 const W: [f64; 4] = [0.07, 0.6, 2.5, 13.0];
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(96))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     /// Poly::from_roots(p.roots()) == p / lead(p) for separated roots, degree ≤ 8; and the
     /// roots found are the generating ones. Tolerances: coefficients 1e-10 normwise (measured
@@ -260,6 +260,11 @@ proptest! {
         let ed = normwise(back.den().coeffs(), a);
         prop_assert!(en <= tol_num && ed <= 1e-9, "{back:?}\nvs {g:?}: {en:e} {ed:e}");
     }
+
+}
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::SLOW))]
 
     /// The frequency response of a state-space model and of its transfer functions agree:
     /// 1e-9 relative to max(|g|, largest entry at that ω) (measured worst 4e-14); and
@@ -356,6 +361,11 @@ proptest! {
             prop_assert!(en <= 1e-9 && ed <= 1e-9, "{sign:?}: {back:?} vs {want:?}: {en:e} {ed:e}");
         }
     }
+
+}
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     /// Series and parallel in state space agree with the transfer-function products and sums,
     /// for MIMO models too (series: G2 G1; parallel: G1 + G2), 1e-9 relative to the largest

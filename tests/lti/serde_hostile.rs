@@ -155,7 +155,7 @@ fn poly_json() -> impl Strategy<Value = String> {
 
 proptest! {
     // cheap cases (a parse and a validation each): many of them
-    #![proptest_config(crate::common::proptest_config::with_cases(6_000))]
+    #![proptest_config(crate::common::proptest_config::with_cases(4 * crate::common::proptest_config::CHEAP))]
 
     /// Whatever the JSON, a `StateSpace` deserialises to a valid model (it round-trips and
     /// its methods run) or to an error; never a panic, an abort or a huge allocation.

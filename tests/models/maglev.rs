@@ -100,7 +100,7 @@ fn open_loop_is_unstable_with_pole_sqrt_g_over_x01() {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn general_jacobian_matches_4_285_and_central_differences(

@@ -78,7 +78,7 @@ fn example_4_9_3_jacobians_on_the_trajectory_are_4_275() {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn system_4_230_jacobian_matches_closed_form(

@@ -212,7 +212,7 @@ fn exact_period_tends_to_small_angle_period_and_matches_the_elliptic_table() {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn undamped_unforced_motion_conserves_energy(

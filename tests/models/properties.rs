@@ -55,7 +55,7 @@ fn motor() -> impl Strategy<Value = DcMotorParams> {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     #[test]
     fn dc_motor_ss_matches_4_209(m in motor()) {

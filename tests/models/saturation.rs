@@ -84,7 +84,7 @@ fn linearised_poles_are_plus_minus_sqrt_a() {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn closed_form_is_4_s7_and_matches_central_differences(x1 in -20.0f64..20.0, x2 in -5.0f64..5.0, k in 0.1f64..10.0) {
@@ -139,7 +139,7 @@ fn invariant(k: f64, x1: f64, x2: f64) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(64))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn the_flow_is_tangent_to_the_level_sets_of_h(

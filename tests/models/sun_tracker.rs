@@ -58,7 +58,7 @@ fn alignment_gives_equal_currents_i() {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(128))]
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::CHEAP))]
 
     #[test]
     fn discriminator_is_the_chapters_four_regions(frac in 0.0f64..1.3, which in 0usize..3) {
