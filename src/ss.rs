@@ -509,7 +509,25 @@ impl BalancedRealisation {
             m[(i, i)] += s;
         }
         let bc = self.b.map(|v| Complex64::new(v, 0.0));
-        match m.lu().solve(&bc) {
+        let finite =
+            |x: &DMatrix<Complex64>| x.iter().all(|v| v.re.is_finite() && v.im.is_finite());
+        // nalgebra's LU divides by |pivot|², which overflows for a pivot above 1e154 (a pole
+        // at 1e175: G(0) came out 0) and underflows below 1e-154 (NaN where the solution is
+        // finite): entries outside 2^±500 go to elimination with Smith's division, as does a
+        // non-finite solution
+        let safe = |v: &Complex64| {
+            let r = v.norm();
+            r == 0.0 || (SQUARE_SAFE.recip()..=SQUARE_SAFE).contains(&r)
+        };
+        let x = if m.iter().all(safe) {
+            match m.clone().lu().solve(&bc) {
+                Some(x) if finite(&x) => Some(x),
+                _ => solve_smith(m, bc),
+            }
+        } else {
+            solve_smith(m, bc)
+        };
+        match x {
             Some(x) => self.c.map(|v| Complex64::new(v, 0.0)) * x + dc,
             None => DMatrix::from_element(
                 d.nrows(),
@@ -518,6 +536,50 @@ impl BalancedRealisation {
             ),
         }
     }
+}
+
+/// Entries of `sI − A` of magnitude within `2^{±500}` (about `1e±150`) can be divided by the
+/// textbook complex division of nalgebra's LU, which squares the divisor's magnitude: its
+/// square stays within the range of `f64` with room for the elimination's growth.
+const SQUARE_SAFE: f64 = 3.273_390_607_896_142e150; // 2^500
+
+/// `m⁻¹ b` by Gaussian elimination with partial pivoting, every division by Smith's algorithm
+/// (no `|pivot|²`); `None` at an exactly zero pivot (`m` singular: a pole).
+fn solve_smith(mut m: DMatrix<Complex64>, mut b: DMatrix<Complex64>) -> Option<DMatrix<Complex64>> {
+    use crate::linalg::wide::cdiv;
+    let n = m.nrows();
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| m[(i, k)].norm().total_cmp(&m[(j, k)].norm()))?;
+        if m[(p, k)].norm() == 0.0 {
+            return None;
+        }
+        m.swap_rows(k, p);
+        b.swap_rows(k, p);
+        for i in k + 1..n {
+            let l = cdiv(m[(i, k)], m[(k, k)]);
+            if l.norm() == 0.0 {
+                continue;
+            }
+            for j in k..n {
+                let v = m[(k, j)];
+                m[(i, j)] -= l * v;
+            }
+            for j in 0..b.ncols() {
+                let v = b[(k, j)];
+                b[(i, j)] -= l * v;
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        for j in 0..b.ncols() {
+            let mut v = b[(k, j)];
+            for i in k + 1..n {
+                v -= m[(k, i)] * b[(i, j)];
+            }
+            b[(k, j)] = cdiv(v, m[(k, k)]);
+        }
+    }
+    Some(b)
 }
 
 /// Entrywise on the four matrices (the same shapes, every entry within `epsilon`), and the

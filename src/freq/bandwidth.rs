@@ -41,7 +41,9 @@ pub fn bandwidth_with_drop<M: FrequencyDomain + ?Sized>(sys: &M, db_drop: f64) -
             reason: "must be finite and negative (dB below the DC gain)".into(),
         });
     }
-    let ch = sys.freq_model()?.siso("bandwidth")?;
+    // on a scaled axis, so that a model with poles near 1e300 (or 1e-300) has representable
+    // transfer-function coefficients
+    let ch = sys.freq_model()?.siso_scaled("bandwidth")?;
     let dc = ch.delay_free().dc_gain().abs();
     if !(dc.is_finite() && dc > 0.0) {
         return Err(Error::Invalid {

@@ -42,6 +42,12 @@ const SCAN_BISECTIONS: usize = 30;
 /// `ω` rad/s needs about `8 ω τ / π` samples; 400 000 covers `ωτ ≈ 1.5e5`).
 const SCAN_MAX_SAMPLES: usize = 400_000;
 
+/// Bisection samples one step of the scan's grid may add (beyond those a delay's phase
+/// needs): a feature the grid does not resolve — a sharp resonance between two of its points —
+/// is resolved in far fewer (30 bisections each way); a step whose response is rounding noise
+/// would otherwise bisect to the full depth everywhere, `2^30` samples.
+const SCAN_STEP_SAMPLES: usize = 512;
+
 /// The scan's range grows by decades, at most this many each way, until the response has
 /// settled: at the top within `1e-3` of the level of its limit `G(j∞)` (three decades at
 /// most when there is no limit), at the bottom farther than a factor `1e3` from 1 when the
@@ -151,7 +157,11 @@ impl Scan {
         for &b in &base {
             let (a, va) = (*w.last().unwrap_or(&0.0), *v.last().unwrap_or(&f(0.0)));
             let vb = f(b);
-            refine(&f, (a, va), (b, vb), rate, 0, &mut w, &mut v);
+            // the samples this step may add: what a delay's phase needs, and SCAN_STEP_SAMPLES
+            let delay_samples = ((b - a) * rate / SCAN_PHASE_STEP).min(SCAN_MAX_SAMPLES as f64);
+            let limit =
+                (w.len() + SCAN_STEP_SAMPLES + 2 * delay_samples as usize).min(SCAN_MAX_SAMPLES);
+            refine(&f, (a, va), (b, vb), rate, 0, limit, &mut w, &mut v);
         }
         if w.len() >= SCAN_MAX_SAMPLES {
             return Err(too_many());
@@ -161,17 +171,25 @@ impl Scan {
 }
 
 /// Pushes the samples of `(a, b]` onto `w`, `v`: `b` itself, after the bisection points its
-/// step needs (see [`SCAN_PHASE_STEP`], [`SCAN_LOG_GAIN_STEP`]).
+/// step needs (see [`SCAN_PHASE_STEP`], [`SCAN_LOG_GAIN_STEP`]), while `w` has fewer than
+/// `limit` samples.
+///
+/// A step between two samples that are both unusable — zero, subnormal or not finite: a
+/// response that underflows, overflows or is lost to rounding there — is not bisected: its
+/// phase and gain say nothing a bisection could resolve, and bisecting it would run every one
+/// of its `2^SCAN_BISECTIONS` branches.
+#[allow(clippy::too_many_arguments)]
 fn refine(
     f: &impl Fn(f64) -> Complex64,
     (a, va): (f64, Complex64),
     (b, vb): (f64, Complex64),
     rate: f64,
     depth: usize,
+    limit: usize,
     w: &mut Vec<f64>,
     v: &mut Vec<Complex64>,
 ) {
-    let ok = |z: Complex64| z.re.is_finite() && z.im.is_finite() && z.norm() > 0.0;
+    let ok = |z: Complex64| z.re.is_finite() && z.im.is_finite() && z.norm() >= f64::MIN_POSITIVE;
     let smooth = ok(va) && ok(vb) && {
         let dphase = turn(va, vb).abs();
         let dgain = (vb.norm() / va.norm()).ln().abs();
@@ -184,8 +202,9 @@ fn refine(
         0.5 * (a + b)
     };
     if (smooth && delay_ok)
+        || !(ok(va) || ok(vb))
         || depth >= SCAN_BISECTIONS
-        || w.len() >= SCAN_MAX_SAMPLES
+        || w.len() >= limit
         // also stops at a NaN end or midpoint: every comparison with NaN is false, and a
         // bisection that never pushes a sample would run all 2^SCAN_BISECTIONS branches
         || !(m > a && m < b)
@@ -197,8 +216,8 @@ fn refine(
         return;
     }
     let vm = f(m);
-    refine(f, (a, va), (m, vm), rate, depth + 1, w, v);
-    refine(f, (m, vm), (b, vb), rate, depth + 1, w, v);
+    refine(f, (a, va), (m, vm), rate, depth + 1, limit, w, v);
+    refine(f, (m, vm), (b, vb), rate, depth + 1, limit, w, v);
 }
 
 /// `G(j∞)` when the channel has a limit there: the ratio of leading coefficients of a proper
@@ -524,9 +543,42 @@ mod tests {
         };
         let (mut w, mut v) = (vec![0.0], vec![Complex64::new(1.0, 0.0)]);
         let one = Complex64::new(1.0, 0.0);
-        refine(&f, (0.0, one), (f64::NAN, one), 1.0, 0, &mut w, &mut v);
-        refine(&f, (f64::NAN, one), (1.0, one), 1.0, 0, &mut w, &mut v);
+        refine(&f, (0.0, one), (f64::NAN, one), 1.0, 0, 100, &mut w, &mut v);
+        refine(&f, (f64::NAN, one), (1.0, one), 1.0, 0, 100, &mut w, &mut v);
         assert_eq!(calls.get(), 0);
         assert!(w.iter().all(|w| !w.is_nan()), "{w:?}");
+    }
+
+    #[test]
+    fn a_step_between_unusable_samples_is_not_bisected() {
+        // a response lost to underflow (zero, subnormal) at both ends of a step says nothing a
+        // bisection could resolve; each step once bisected to the full depth (2^30 branches,
+        // cut off only by the scan's 400 000 samples; found with poles near 1e300)
+        let calls = std::cell::Cell::new(0usize);
+        let f = |_: f64| {
+            calls.set(calls.get() + 1);
+            Complex64::new(5e-324, 0.0)
+        };
+        let (zero, tiny) = (Complex64::new(0.0, 0.0), Complex64::new(5e-324, 0.0));
+        let (mut w, mut v) = (vec![0.0], vec![zero]);
+        refine(&f, (0.0, zero), (1.0, tiny), 0.0, 0, 1000, &mut w, &mut v);
+        assert_eq!(calls.get(), 0);
+        assert_eq!(w, [0.0, 1.0]);
+        // a step whose response is rounding noise adds SCAN_STEP_SAMPLES samples at most
+        let noisy = |x: f64| Complex64::new(1.0 + (x * 1e9).sin().abs() * 10.0, 0.0);
+        let (mut w, mut v) = (vec![1.0], vec![noisy(1.0)]);
+        let limit = w.len() + SCAN_STEP_SAMPLES;
+        refine(
+            &noisy,
+            (1.0, noisy(1.0)),
+            (2.0, noisy(2.0)),
+            0.0,
+            0,
+            limit,
+            &mut w,
+            &mut v,
+        );
+        // (past the limit, each pending half of the recursion pushes its end: one per level)
+        assert!(w.len() <= limit + SCAN_BISECTIONS + 1, "{}", w.len());
     }
 }

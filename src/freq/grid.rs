@@ -106,10 +106,17 @@ pub(crate) fn model_grid(model: &Model) -> Result<Vec<f64>> {
     if let Some(ts) = model.domain().sample_time() {
         return sampled_grid(model, ts);
     }
+    // the roots of the scaled model's channels (see Model::scaled), scaled back: a channel's
+    // coefficients need not be representable unscaled
+    let (scaled, sigma) = model.scaled();
     let mut roots = Vec::new();
     for o in 0..model.n_outputs() {
         for i in 0..model.n_inputs() {
-            roots.extend(channel_roots(model.channel(o, i)?.delay_free())?);
+            roots.extend(
+                channel_roots(scaled.channel(o, i)?.delay_free())?
+                    .into_iter()
+                    .map(|r| r * sigma),
+            );
         }
     }
     let extra = delay_features(model);

@@ -101,8 +101,14 @@ pub fn peak_gain<M: FrequencyDomain + ?Sized>(sys: &M) -> Result<Peak> {
     if let Some(ts) = model.domain().sample_time() {
         return discrete_peak(&model, ts);
     }
-    match model.state_space() {
-        Ok(Some(ss)) => level_set_peak(&ss),
+    // on a scaled axis (see Model::scaled): the level-set iteration's Hamiltonian then has
+    // entries near 1 for a model with poles near 1e300 or 1e-300
+    let (scaled, sigma) = model.scaled();
+    match scaled.state_space() {
+        Ok(Some(ss)) => level_set_peak(&ss).map(|p| Peak {
+            value: p.value,
+            frequency: p.frequency * sigma,
+        }),
         Ok(None) => sampled_peak(&model),
         Err(Error::Improper { .. }) => Ok(Peak {
             value: f64::INFINITY,

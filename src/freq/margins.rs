@@ -130,7 +130,7 @@ pub struct Margins {
 /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) for a model that is not SISO;
 /// as the poles and zeros of the loop and of its closed loop.
 pub fn stability_margins<M: FrequencyDomain + ?Sized>(l: &M) -> Result<Margins> {
-    let ch = l.freq_model()?.siso("stability_margins")?;
+    let ch = l.freq_model()?.siso_scaled("stability_margins")?;
     margins_of(&ch)
 }
 

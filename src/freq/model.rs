@@ -120,12 +120,56 @@ fn balanced(g: &StateSpace) -> Result<StateSpace> {
 }
 
 /// `G(s)` of a transfer function, infinite (not NaN) at a pole.
+///
+/// Where Horner's rule in `s` overflows or underflows (`|s|ⁿ` beyond the range of `f64`: a
+/// pole near `1e300`, or `|s| > 1e154` for a second-order denominator), `G` is evaluated in
+/// `t = 1/s` instead, `N(s)/D(s) = s^{m−n} Ñ(t)/D̃(t)` with the reversed polynomials, whose
+/// powers of `t` stay below 1.
 fn tf_eval(g: &TransferFunction, s: Complex64) -> Complex64 {
     let d = g.den().eval_complex(s);
+    let n = g.num().eval_complex(s);
+    let finite = |z: Complex64| z.re.is_finite() && z.im.is_finite();
+    if finite(n) && finite(d) && d.norm() > f64::MIN_POSITIVE {
+        return cdiv(n, d);
+    }
+    if s.norm() > 1.0 {
+        return tf_eval_reversed(g, s);
+    }
     if d.norm() == 0.0 {
         return Complex64::new(f64::INFINITY, 0.0);
     }
-    cdiv(g.num().eval_complex(s), d)
+    cdiv(n, d)
+}
+
+/// `G(s)` for `|s| > 1` from the reversed polynomials in `t = 1/s` (see [`tf_eval`]).
+fn tf_eval_reversed(g: &TransferFunction, s: Complex64) -> Complex64 {
+    let t = cdiv(Complex64::new(1.0, 0.0), s);
+    let rev = |c: &[f64]| {
+        c.iter()
+            .rev()
+            .fold(Complex64::new(0.0, 0.0), |acc, &ck| acc * t + ck)
+    };
+    let (nr, dr) = (rev(g.num().coeffs()), rev(g.den().coeffs()));
+    if dr.norm() == 0.0 {
+        return Complex64::new(f64::INFINITY, 0.0);
+    }
+    let mut q = cdiv(nr, dr);
+    // s^{m − n}: a division by s for each degree the denominator has in excess (a
+    // multiplication for an improper G), stopping once the value is 0 or infinite
+    let (m, n) = (g.num().degree(), g.den().degree());
+    for _ in m..n {
+        if q.norm() == 0.0 {
+            break;
+        }
+        q = cdiv(q, s);
+    }
+    for _ in n..m {
+        if !q.norm().is_finite() {
+            break;
+        }
+        q *= s;
+    }
+    q
 }
 
 /// A model as the frequency-domain functions see it.
@@ -289,6 +333,102 @@ impl Model {
         }
         self.channel(0, 0)
     }
+
+    /// The model with its frequency axis scaled, `G_σ(s) = G(σ s)`, and `σ`: for a continuous
+    /// rational model whose nonzero poles all sit far from 1 rad/s on the same side (every
+    /// magnitude above `2^20`, or every one below `2^{−20}`), `σ` is the power of two nearest
+    /// the geometric mean of their magnitudes, so that the scaled model's poles surround 1 and
+    /// its transfer functions' coefficients — products of the poles, `p³` for three poles at
+    /// `1e300` — stay within the range of `f64`. The model itself and `σ = 1` otherwise
+    /// (discrete time, delays, no nonzero pole, poles on both sides of 1 rad/s — whose
+    /// coefficients are as representable unscaled as scaled, while a scaled realisation's
+    /// state could overflow —, or a scaled model that cannot be built). `σ` is a power of two:
+    /// `A/σ`, `B/σ` and the coefficients are scaled exactly.
+    pub fn scaled(&self) -> (Model, f64) {
+        let unscaled = || (self.clone(), 1.0);
+        if self.domain != TimeDomain::Continuous || matches!(self.kind, Kind::Delayed(_)) {
+            return unscaled();
+        }
+        let Ok(poles) = self.poles() else {
+            return unscaled();
+        };
+        let logs: Vec<f64> = poles
+            .iter()
+            .map(|p| p.norm())
+            .filter(|m| m.is_finite() && *m > 0.0)
+            .map(f64::log2)
+            .collect();
+        if logs.is_empty() {
+            return unscaled();
+        }
+        let (lo, hi) = logs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), l| {
+                (lo.min(*l), hi.max(*l))
+            });
+        if lo <= NO_SCALING_OCTAVES && hi >= -NO_SCALING_OCTAVES {
+            return unscaled();
+        }
+        let k = (logs.iter().sum::<f64>() / logs.len() as f64).round();
+        let sigma = 2f64.powi(k as i32);
+        let scaled = match &self.kind {
+            Kind::Ss(g, _) => StateSpace::new(
+                g.a().unscale(sigma),
+                g.b().unscale(sigma),
+                g.c().clone(),
+                g.d().clone(),
+            )
+            .and_then(|g| g.freq_model()),
+            Kind::Tf(g) => scaled_tf(g, sigma).and_then(|g| g.freq_model()),
+            Kind::Delayed(_) => return unscaled(),
+        };
+        match scaled {
+            Ok(m) => (m, sigma),
+            Err(_) => unscaled(),
+        }
+    }
+
+    /// [`siso`](Self::siso) of the [`scaled`](Self::scaled) model: a channel evaluated on the
+    /// scaled axis `x = ω/σ`, whose [`Channel::frequency`] gives `ω = σ x` back (what
+    /// [`bandwidth`](super::bandwidth), [`stability_margins`](super::stability_margins) and
+    /// [`nyquist`](super::nyquist) analyse).
+    ///
+    /// # Errors
+    /// As [`siso`](Self::siso).
+    pub fn siso_scaled(&self, what: &str) -> Result<Channel> {
+        let (model, sigma) = self.scaled();
+        let inner = model.siso(what)?;
+        if sigma == 1.0 {
+            return Ok(inner);
+        }
+        Ok(Channel {
+            kind: ChannelKind::Scaled(Box::new(Scaled { sigma, inner })),
+        })
+    }
+}
+
+/// Frequency scaling ([`Model::scaled`]) is left out when some pole is within `2^{±20}` (about
+/// `1e±6`) of 1 rad/s: such a model's transfer functions are as representable as scaled ones,
+/// and its numbers stay exactly as computed unscaled (every model of the chapter and of the
+/// reference data).
+const NO_SCALING_OCTAVES: f64 = 20.0;
+
+/// `G(σ s)` of a transfer function `N/D` (degrees `m`, `n`), as `Ñ/D̃` with both divided by
+/// `σⁿ` so that no coefficient grows with a power of `σ` beyond the roots' own: `D̃` has the
+/// coefficients `d_i σ^{−i}` (of `s^{n−i}`), `Ñ` the coefficients `n_i σ^{m−n−i}`.
+///
+/// # Errors
+/// As [`TransferFunction::new`] (a coefficient that over- or underflows to a non-finite or
+/// zero leading value).
+fn scaled_tf(g: &TransferFunction, sigma: f64) -> Result<TransferFunction> {
+    let (m, n) = (g.num().degree() as i32, g.den().degree() as i32);
+    let scale = |c: &[f64], offset: i32| -> Vec<f64> {
+        c.iter()
+            .enumerate()
+            .map(|(i, &ci)| ci * sigma.powi(offset - i as i32))
+            .collect()
+    };
+    TransferFunction::new(&scale(g.num().coeffs(), m - n), &scale(g.den().coeffs(), 0))
 }
 
 /// One channel (a SISO model) as the frequency-domain functions see it.
@@ -312,6 +452,15 @@ enum ChannelKind {
         delay_free: TransferFunction,
     },
     Sampled(Box<Sampled>),
+    Scaled(Box<Scaled>),
+}
+
+/// A channel of a [scaled](Model::scaled) model: `inner` is `G(σ s)`, its working axis
+/// `x = ω/σ`.
+#[derive(Debug, Clone)]
+struct Scaled {
+    sigma: f64,
+    inner: Channel,
 }
 
 /// A discrete-time channel seen through the Cayley map (see the [module docs](self)).
@@ -345,10 +494,12 @@ impl Channel {
     }
 
     /// The frequency `ω` (rad/s) of the point `jx` where [`at`](Self::at) evaluates: `x`
-    /// itself in continuous time, `2 atan(x)/Ts` in discrete time (`π/Ts` for `x = ∞`).
+    /// itself in continuous time (`σ x` on a [scaled](Model::scaled) axis), `2 atan(x)/Ts` in
+    /// discrete time (`π/Ts` for `x = ∞`).
     pub fn frequency(&self, x: f64) -> f64 {
         match &self.kind {
             ChannelKind::Sampled(d) => cayley::to_frequency(x, d.ts),
+            ChannelKind::Scaled(d) => d.sigma * x,
             _ => x,
         }
     }
@@ -358,6 +509,7 @@ impl Channel {
     pub fn working(&self, w: f64) -> f64 {
         match &self.kind {
             ChannelKind::Sampled(d) => cayley::to_nu(w, d.ts),
+            ChannelKind::Scaled(d) => w / d.sigma,
             _ => w,
         }
     }
@@ -367,15 +519,18 @@ impl Channel {
     pub fn response(&self, w: f64) -> Complex64 {
         match &self.kind {
             ChannelKind::Sampled(d) => d.own.eval(Complex64::from_polar(1.0, w * d.ts)),
+            ChannelKind::Scaled(d) => d.inner.at(w / d.sigma),
             _ => self.at(w),
         }
     }
 
     /// The rational channel in the model's own variable (`z` in discrete time, where
-    /// [`rational`](Self::rational) is the mapped one); `None` with delays.
+    /// [`rational`](Self::rational) is the mapped one); `None` with delays, and on a
+    /// [scaled](Model::scaled) axis (where the unscaled coefficients may not be representable).
     pub fn own_rational(&self) -> Option<&TransferFunction> {
         match &self.kind {
             ChannelKind::Sampled(d) => d.own.rational(),
+            ChannelKind::Scaled(_) => None,
             _ => self.rational(),
         }
     }
@@ -397,12 +552,13 @@ impl Channel {
     pub fn own_point(&self, s: Complex64) -> Complex64 {
         match &self.kind {
             ChannelKind::Sampled(_) => cayley::to_z(s),
+            ChannelKind::Scaled(d) => s * d.sigma,
             _ => s,
         }
     }
 
     /// `G(s)` at a complex `s` (infinite at a pole); for a discrete channel `G(z)` at
-    /// `z = (1 + s)/(1 − s)`.
+    /// `z = (1 + s)/(1 − s)`; on a [scaled](Model::scaled) axis `G(σ s)`.
     pub fn eval(&self, s: Complex64) -> Complex64 {
         match &self.kind {
             ChannelKind::Sampled(d) => {
@@ -413,6 +569,7 @@ impl Channel {
                 d.own.eval(cayley::to_z(s))
             }
             ChannelKind::Tf(g) => tf_eval(g, s),
+            ChannelKind::Scaled(d) => d.inner.eval(s),
             ChannelKind::Ss { hess, .. } => hess.eval(s)[(0, 0)],
             ChannelKind::Delayed {
                 sys, output, input, ..
@@ -425,13 +582,16 @@ impl Channel {
         self.eval(Complex64::new(0.0, w))
     }
 
-    /// The channel's transfer function when it is rational; `None` when it has delays.
+    /// The channel's transfer function when it is rational; `None` when it has delays. In the
+    /// working variable: the Cayley image in discrete time, `G(σ s)` on a
+    /// [scaled](Model::scaled) axis.
     pub fn rational(&self) -> Option<&TransferFunction> {
         match &self.kind {
             ChannelKind::Tf(g) => Some(g),
             ChannelKind::Ss { tf, .. } => Some(tf),
             ChannelKind::Delayed { .. } => None,
             ChannelKind::Sampled(d) => Some(&d.mapped),
+            ChannelKind::Scaled(d) => d.inner.rational(),
         }
     }
 
@@ -443,6 +603,7 @@ impl Channel {
             ChannelKind::Ss { tf, .. } => tf,
             ChannelKind::Delayed { delay_free, .. } => delay_free,
             ChannelKind::Sampled(d) => &d.mapped,
+            ChannelKind::Scaled(d) => d.inner.delay_free(),
         }
     }
 
@@ -457,7 +618,8 @@ impl Channel {
     /// The poles of the open loop the Nyquist criterion counts: the denominator's roots of a
     /// transfer function, the eigenvalues of A of a state-space model (hidden modes included:
     /// the criterion then counts them on both sides), the core's eigenvalues of a delay model
-    /// whose delays sit in no loop of their own; of a discrete channel, its poles in `z` mapped
+    /// whose delays sit in no loop of their own (on a [scaled](Model::scaled) axis, divided by
+    /// `σ`); of a discrete channel, its poles in `z` mapped
     /// to the working plane by `s = (z − 1)/(z + 1)`.
     ///
     /// # Errors
@@ -493,6 +655,7 @@ impl Channel {
             }
             ChannelKind::Tf(g) => g.poles(),
             ChannelKind::Ss { ss, .. } => ss.poles(),
+            ChannelKind::Scaled(d) => d.inner.open_loop_poles(),
             ChannelKind::Delayed { sys, .. } => {
                 let sys = &sys.sys;
                 if !delays_in_no_loop(sys) {

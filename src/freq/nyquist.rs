@@ -129,7 +129,7 @@ impl Nyquist {
 /// if the turns do not add up to whole encirclements; [`Error::TooComplex`] when the curve
 /// needs more than 200 000 points (a long delay); as the poles of the loop.
 pub fn nyquist<M: FrequencyDomain + ?Sized>(l: &M) -> Result<Nyquist> {
-    let ch = l.freq_model()?.siso("nyquist")?;
+    let ch = l.freq_model()?.siso_scaled("nyquist")?;
     nyquist_of(&ch)
 }
 

@@ -1,6 +1,6 @@
 //! "Nothing panics, nothing is `Ok` and non-finite" for the frequency-domain, structure and
 //! design tools (issue 11 applied to issues 13 and 14), by proptest: small random models with
-//! tame, stiff and wild entries (−1e6, 1e12, subnormals, exact zeros: integrators).
+//! tame, stiff and wild entries (−1e6, 1e300, subnormals, exact zeros: integrators).
 
 use dynsys::freq::{bandwidth, bode, h2_norm, hinf_norm, nyquist, stability_margins};
 use dynsys::prelude::*;
@@ -13,9 +13,8 @@ fn entry() -> impl Strategy<Value = f64> {
         6 => -4.0f64..4.0,
         1 => Just(0.0),
         1 => Just(-1e6),
-        // not 1e300: bandwidth and the crossing scans of a model with a pole at 1e300 run for
-        // minutes (a known limit, left for the freq module)
-        1 => Just(1e12),
+        // poles near 1e300: the scans bound their work (they once ran for minutes here)
+        1 => Just(1e300),
         1 => Just(-5e-324),
     ]
 }
@@ -36,7 +35,7 @@ fn finite(v: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(crate::common::proptest_config::with_cases(400))]
+    #![proptest_config(crate::common::proptest_config::heavy(1_000))]
 
     /// Frequency-domain tools on hostile models: values where promised finite, or an error.
     #[test]
@@ -62,6 +61,11 @@ proptest! {
         }
         prop_assert!(t.elapsed() < std::time::Duration::from_secs(5), "{:?}", t.elapsed());
     }
+
+}
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config::with_cases(crate::common::proptest_config::MEDIUM))]
 
     /// Structure tools: Gramians, Hankel singular values, reductions, minimal realisations,
     /// zeros, controllability — finite values or errors.

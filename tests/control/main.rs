@@ -40,6 +40,7 @@ mod freq_nyquist;
 mod freq_properties;
 mod freq_root_locus;
 mod freq_sensitivity;
+mod freq_wide_range;
 
 // issue 11: hostile input to the tools of issues 13 and 14
 mod hostile_properties;

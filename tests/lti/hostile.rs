@@ -302,3 +302,48 @@ fn normalized_with_a_subnormal_leading_coefficient() {
     }
     assert!(Poly::new(&[5e-324, 1e-300]).unwrap().monic().is_finite());
 }
+
+/// `G(0)` and `G(j)` of the two lags below are a few roundings from their closed forms (two
+/// divisions and a product; the neglected `O(1/p)` terms are below `1e-175`).
+const EVAL_ROUNDING: f64 = 1e-15;
+
+/// `StateSpace::eval` of two lags a factor `1e175` (or `1e300`) apart, `p / ((s + 1)(s + p))`:
+/// nalgebra's complex LU divides by the square of a pivot's magnitude, which overflowed for
+/// `p = 1e175` (`G(0)` came out 0, silently) and underflowed for `p = 1e-300` (NaN). Closed
+/// form: `G(0) = 1`, `G(j) = (1 − j)/2` to `O(1/p)` (and to `O(p)` for small `p`, at `ω = p`).
+#[test]
+fn eval_of_lags_far_apart_neither_overflows_nor_underflows() {
+    for p in [1e175, 1e300] {
+        let g = StateSpace::new(
+            nalgebra::dmatrix![-1.0, 1.0; 0.0, -p],
+            nalgebra::dmatrix![0.0; 1.0],
+            nalgebra::dmatrix![p, 0.0],
+            nalgebra::dmatrix![0.0],
+        )
+        .unwrap();
+        assert!(
+            rel(g.eval(Complex64::new(0.0, 0.0))[(0, 0)].re, 1.0) < EVAL_ROUNDING,
+            "p = {p:e}"
+        );
+        let v = g.eval(Complex64::new(0.0, 1.0))[(0, 0)];
+        assert!(
+            (v - Complex64::new(0.5, -0.5)).norm() < EVAL_ROUNDING,
+            "p = {p:e}: {v}"
+        );
+    }
+    let p = 1e-300;
+    let g = StateSpace::new(
+        nalgebra::dmatrix![-1.0, 1.0; 0.0, -p],
+        nalgebra::dmatrix![0.0; 1.0],
+        nalgebra::dmatrix![p, 0.0],
+        nalgebra::dmatrix![0.0],
+    )
+    .unwrap();
+    assert!(rel(g.eval(Complex64::new(0.0, 0.0))[(0, 0)].re, 1.0) < EVAL_ROUNDING);
+    // at ω = p: 1 / (1 + j) from the slow lag
+    let v = g.eval(Complex64::new(0.0, p))[(0, 0)];
+    assert!(
+        (v - Complex64::new(0.5, -0.5)).norm() < EVAL_ROUNDING,
+        "{v}"
+    );
+}
