@@ -10,6 +10,7 @@ use super::grid::{channel_roots, grid_from_features};
 use super::model::Model;
 use super::solve::{bracket_around, brent_max, brent_root};
 use crate::error::{Error, Result};
+use crate::linalg::balance::power_of_two_below;
 use crate::linalg::eigen::eigenvalues;
 use crate::ss::StateSpace;
 
@@ -160,7 +161,17 @@ fn sigma_max(m: &DMatrix<Complex64>) -> f64 {
     if m.iter().any(|z| z.re.is_infinite() || z.im.is_infinite()) {
         return f64::INFINITY;
     }
-    m.clone().singular_values().max()
+    // finite entries near 1e300 overflow inside the SVD (to a NaN it panics on): scaled first
+    // by the power of two just below the largest part (exact), the singular values scaled back
+    let big = m
+        .iter()
+        .map(|z| z.re.abs().max(z.im.abs()))
+        .fold(0.0, f64::max);
+    if big == 0.0 {
+        return 0.0;
+    }
+    let k = power_of_two_below(big);
+    m.unscale(k).singular_values().max() * k
 }
 
 /// `σ_max(G(jω))` and `dσ_max/dω` of a realisation (see [`peak_gain`]).
@@ -187,15 +198,34 @@ fn sigma_and_slope(ss: &StateSpace, w: f64) -> (f64, f64) {
         let slope = (v.conj() * dg[(0, 0)]).re / v.norm();
         return (v.norm(), slope);
     }
-    let svd = g.svd(true, true);
+    // nalgebra's SVD panics on a NaN, also one its own squares make of entries near 1e300:
+    // non-finite values are left to sigma_max, finite ones scaled by a power of two first
+    // (exact; the singular vectors are those of G, the slope uᴴ G' v needs no scaling)
+    let finite = |m: &DMatrix<Complex64>| m.iter().all(|z| z.re.is_finite() && z.im.is_finite());
+    if !finite(&g) {
+        return (sigma_max(&g), f64::NAN);
+    }
+    let big = g
+        .iter()
+        .map(|z| z.re.abs().max(z.im.abs()))
+        .fold(0.0, f64::max);
+    if big == 0.0 {
+        return (0.0, f64::NAN);
+    }
+    let scale = power_of_two_below(big);
+    let svd = g.unscale(scale).svd(true, true);
     let k = svd.singular_values.imax();
+    let value = svd.singular_values[k] * scale;
     let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-        return (svd.singular_values[k], f64::NAN);
+        return (value, f64::NAN);
     };
+    if !finite(&dg) {
+        return (value, f64::NAN);
+    }
     let uk = u.column(k);
     let vk = vt.row(k).adjoint();
     let slope = (uk.adjoint() * dg * vk)[(0, 0)].re;
-    (svd.singular_values[k], slope)
+    (value, slope)
 }
 
 /// The Hamiltonian `H(γ)` of [`peak_gain`]; `None` when `γ² I − DᵀD` is singular.

@@ -155,3 +155,39 @@ fn hostile_models_give_errors_or_values_never_panics() {
         assert!(matches!(e, Error::TooComplex { .. }), "{e:?}");
     }
 }
+
+/// `σ_max` of a scaled rank-one matrix is its column norm to a few roundings (the scaling by a
+/// power of two is exact).
+const SIGMA_ROUNDING: f64 = 1e-15;
+
+/// nalgebra's SVD panicked ("Singular value was NaN") on the finite transfer matrix of this
+/// model, whose entries near 1e300 overflow inside it (found by the hostile-model property with
+/// `PROPTEST_RNG_SEED=12345`, 2 000 cases): the gains are scaled by a power of two first.
+#[test]
+fn peak_gain_of_a_transfer_matrix_near_1e300_does_not_panic() {
+    let g = StateSpace::new(
+        DMatrix::from_element(1, 1, -5e-324),
+        DMatrix::from_row_slice(1, 2, &[-5e-324, -5e-324]),
+        DMatrix::from_row_slice(2, 1, &[1e300, 0.0]),
+        DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1e300, -5e-324]),
+    )
+    .unwrap();
+    for p in [peak_gain(&g), dynsys::freq::hinf_norm(&g)] {
+        if let Ok(p) = p {
+            assert!(!p.value.is_nan(), "{p:?}");
+        }
+    }
+    // a finite matrix of 1e300 entries: σ_max = 1e300 √2 (rank one, two equal entries)
+    let d = StateSpace::new(
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::zeros(1, 2),
+        DMatrix::zeros(2, 1),
+        DMatrix::from_row_slice(2, 2, &[1e300, 1e300, 0.0, 0.0]),
+    )
+    .unwrap();
+    let p = peak_gain(&d).unwrap();
+    assert!(
+        (p.value / (1e300 * 2f64.sqrt()) - 1.0).abs() < 1e-15,
+        "{p:?}"
+    );
+}
