@@ -172,10 +172,11 @@ fn peak_gain_of_a_transfer_matrix_near_1e300_does_not_panic() {
         DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1e300, -5e-324]),
     )
     .unwrap();
-    for p in [peak_gain(&g), dynsys::freq::hinf_norm(&g)] {
-        if let Ok(p) = p {
-            assert!(!p.value.is_nan(), "{p:?}");
-        }
+    for p in [peak_gain(&g), dynsys::freq::hinf_norm(&g)]
+        .into_iter()
+        .flatten()
+    {
+        assert!(!p.value.is_nan(), "{p:?}");
     }
     // a finite matrix of 1e300 entries: σ_max = 1e300 √2 (rank one, two equal entries)
     let d = StateSpace::new(
@@ -187,7 +188,7 @@ fn peak_gain_of_a_transfer_matrix_near_1e300_does_not_panic() {
     .unwrap();
     let p = peak_gain(&d).unwrap();
     assert!(
-        (p.value / (1e300 * 2f64.sqrt()) - 1.0).abs() < 1e-15,
+        (p.value / (1e300 * 2f64.sqrt()) - 1.0).abs() < SIGMA_ROUNDING,
         "{p:?}"
     );
 }
