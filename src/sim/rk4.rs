@@ -270,6 +270,10 @@ impl Rk4 {
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for a bad input index; otherwise as [`run`](Self::run).
+    // `#[inline]`: a non-generic method is compiled into the library itself, and this one
+    // runs every LTI stepper (continuous and discrete, each fixed size) — 13 % of the
+    // library's code for a method few programs call; inline, it is built where it is used.
+    #[inline]
     pub fn impulse_response(
         &self,
         model: &StateSpace,
