@@ -313,14 +313,17 @@ const EVAL_ROUNDING: f64 = 1e-15;
 /// form: `G(0) = 1`, `G(j) = (1 − j)/2` to `O(1/p)` (and to `O(p)` for small `p`, at `ω = p`).
 #[test]
 fn eval_of_lags_far_apart_neither_overflows_nor_underflows() {
-    for p in [1e175, 1e300] {
-        let g = StateSpace::new(
+    let lags = |p: f64| {
+        StateSpace::new(
             nalgebra::dmatrix![-1.0, 1.0; 0.0, -p],
             nalgebra::dmatrix![0.0; 1.0],
             nalgebra::dmatrix![p, 0.0],
             nalgebra::dmatrix![0.0],
         )
-        .unwrap();
+        .unwrap()
+    };
+    for p in [1e175, 1e300] {
+        let g = lags(p);
         assert!(
             rel(g.eval(Complex64::new(0.0, 0.0))[(0, 0)].re, 1.0) < EVAL_ROUNDING,
             "p = {p:e}"
@@ -332,13 +335,7 @@ fn eval_of_lags_far_apart_neither_overflows_nor_underflows() {
         );
     }
     let p = 1e-300;
-    let g = StateSpace::new(
-        nalgebra::dmatrix![-1.0, 1.0; 0.0, -p],
-        nalgebra::dmatrix![0.0; 1.0],
-        nalgebra::dmatrix![p, 0.0],
-        nalgebra::dmatrix![0.0],
-    )
-    .unwrap();
+    let g = lags(p);
     assert!(rel(g.eval(Complex64::new(0.0, 0.0))[(0, 0)].re, 1.0) < EVAL_ROUNDING);
     // at ω = p: 1 / (1 + j) from the slow lag
     let v = g.eval(Complex64::new(0.0, p))[(0, 0)];
