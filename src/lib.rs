@@ -64,7 +64,7 @@
 //! # Ok::<(), dynsys::Error>(())
 //! ```
 #![deny(missing_docs)]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)] // one exception, with its proof: sim/response.rs (`Response::record_with`)
 
 // in the order the files build on each other (no file imports one above it):
 // error <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect <- analysis <- sim

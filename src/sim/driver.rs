@@ -3,31 +3,81 @@
 //!
 //! A run is a [`Stepper`] (what advances the state by one step: the LTI fast path, the
 //! nonlinear RK4 stages, the exact-delay method of steps, …) driven by [`drive`] on a
-//! [`Grid`]. The driver computes the times — `t_k = t0 + k·dt`, the last exactly `t_end` — and
-//! has the stepper sample the input at `t`, `t + dt/2` and `t + dt` (reusing the sample at
-//! `t + dt` as the next step's `u(t)`, so a step evaluates the input twice), checks after every
-//! step that the state is finite ([`Error::Diverged`] otherwise), and has the stepper record the
-//! samples it keeps (every `sink.every()`-th step, and always the last).
+//! [`Grid`]; a lane group (several LTI variants stepped in lockstep, see `sim/lti.rs`) is one
+//! stepper with several lanes, driven by [`drive_lanes`] — the same loop, one result a lane.
+//! The driver computes the times — `t_k = t0 + k·dt`, the last exactly `t_end` — and has the
+//! stepper sample the input at `t`, `t + dt/2` and `t + dt` (reusing the sample at `t + dt` as
+//! the next step's `u(t)`, so a step evaluates the input twice), and has the stepper record
+//! the samples it keeps (every `sink.every()`-th step, and always the last).
+//!
+//! **Held inputs.** Where the input says it keeps its value
+//! ([`Input::constant_until`]) over whole steps, a stepper that can use it
+//! ([`Stepper::HOLDS`]) is told once ([`Stepper::hold`]) and then steps without sampling
+//! ([`Stepper::advance_held`]): one input term a step instead of two evaluations and three
+//! terms. Steppers give the same numbers either way (a held step is the general step with
+//! equal samples), so this is speed only.
+//!
+//! **Finiteness.** A state that stops being finite ends the run with [`Error::Diverged`] at
+//! the first step whose state is not finite. Steppers whose non-finite states stay non-finite
+//! ([`Stepper::ABSORBING`], the LTI steppers: every new state component adds the old one)
+//! are checked every [`CHECK_EVERY`] steps, before every sample a strict sink receives, and
+//! at the end; on failure the block is replayed exactly from a saved state, step by step, to
+//! the first non-finite step. Other steppers are checked after every step.
 
 use super::grid::Grid;
 use super::input::Input;
 use super::plumbing::Sink;
 use crate::error::{Error, Result};
 
+/// Steps between two finiteness checks of an absorbing stepper (the replay after a failure
+/// redoes at most this many steps; a check costs a pass over the state).
+pub(crate) const CHECK_EVERY: usize = 64;
+
 /// What advances a run by one step. Its state and its input samples live inside it, so each
 /// stepper samples the input straight into the storage its arithmetic reads (the LTI fast
 /// path into the vector it multiplies); the driver says when.
 pub(crate) trait Stepper {
+    /// Whether a non-finite state stays non-finite from step to step, so the state may be
+    /// checked every few steps (with an exact replay to the first non-finite step).
+    const ABSORBING: bool = false;
+    /// Whether the stepper gains from held inputs ([`hold`](Self::hold)).
+    const HOLDS: bool = false;
     /// Samples `u(t0)`, the start of the first step (before the first record).
     fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64);
     /// One step from `t` to `t1 = t + dt`: samples `u(tm)` (`tm = t + dt/2`) and `u(t1)`,
     /// advances the state with `u(t)`, `u(tm)`, `u(t1)`, and keeps `u(t1)` as the next step's
     /// `u(t)` (so a step evaluates the input twice).
     fn advance<I: Input + ?Sized>(&mut self, input: &I, t: f64, tm: f64, t1: f64, dt: f64);
+    /// The input keeps its value `u(t)` (the kept sample) over the next steps: prepares
+    /// [`advance_held`](Self::advance_held).
+    fn hold(&mut self) {}
+    /// One step with the input held at the kept sample (after [`hold`](Self::hold)); the same
+    /// numbers as [`advance`](Self::advance) with equal samples.
+    #[inline(always)]
+    fn advance_held<I: Input + ?Sized>(&mut self, input: &I, t: f64, tm: f64, t1: f64, dt: f64) {
+        self.advance(input, t, tm, t1, dt)
+    }
+    /// Saves the state (of an absorbing stepper) for a replay.
+    fn save(&mut self) {}
+    /// Restores the state saved last.
+    fn restore(&mut self) {}
     /// Index of the first state that is not finite, if any.
     fn first_non_finite(&self) -> Option<usize>;
+    /// Number of lanes (variants stepped together); 1 for a single run.
+    fn lanes(&self) -> usize {
+        1
+    }
+    /// Index of the first state of lane `lane` that is not finite, if any.
+    fn first_non_finite_in(&self, lane: usize) -> Option<usize> {
+        let _ = lane;
+        self.first_non_finite()
+    }
+    /// Stops recording lane `lane` (it failed).
+    fn drop_lane(&mut self, lane: usize) {
+        let _ = lane;
+    }
     /// Computes the outputs at the current time (state and kept input sample) and hands
-    /// `(t, x, y)` to `sink`.
+    /// `(t, x, y)` to `sink` (`sink.record_lane` for each live lane of a lane group).
     fn record<S: Sink>(&mut self, sink: &mut S, t: f64);
 }
 
@@ -57,31 +107,225 @@ pub(crate) fn drive<K: Stepper, I: Input + ?Sized, S: Sink>(
     grid: &Grid,
     sink: &mut S,
 ) -> Result<()> {
-    let (t0, n_steps, dt) = (grid.t0, grid.n_steps, grid.dt());
-    stepper.begin(input, t0);
-    stepper.record(sink, t0);
-    let every = sink.every().max(1);
-    let mut countdown = every;
-    for k in 0..n_steps {
-        let t = t0 + k as f64 * dt;
-        let t1 = if k + 1 == n_steps {
-            grid.t_end
+    let mut status = [Ok(())];
+    drive_lanes(stepper, input, grid, sink, &mut status);
+    let [s] = status;
+    s
+}
+
+/// The times of step `j`: `(t, t + dt/2, t1)`.
+#[inline(always)]
+fn times(grid: &Grid, dt: f64, j: usize) -> (f64, f64, f64) {
+    let t = grid.t0 + j as f64 * dt;
+    let t1 = if j + 1 == grid.n_steps {
+        grid.t_end
+    } else {
+        grid.t0 + (j + 1) as f64 * dt
+    };
+    (t, t + 0.5 * dt, t1)
+}
+
+/// The end of the held segment starting at step `k`: the largest `J` with every step
+/// `k..J` inside `[t_k, τ)` (`τ` from [`Input::constant_until`]), or `None` for not one step.
+#[inline]
+fn held_segment<I: Input + ?Sized>(input: &I, grid: &Grid, dt: f64, k: usize) -> Option<usize> {
+    let n = grid.n_steps;
+    let until = input.constant_until(grid.time(k));
+    // the step's mid point and end must both lie before τ
+    let fits = |j: usize| {
+        let (_, tm, t1) = times(grid, dt, j);
+        tm < until && t1 < until
+    };
+    if !fits(k) {
+        return None;
+    }
+    if until == f64::INFINITY {
+        return Some(n);
+    }
+    // an estimate, then exact by the grid's own times (steps k..j fit iff step j − 1 fits)
+    let guess = ((until - grid.t0) / dt).floor();
+    let mut j = if guess.is_finite() && guess > k as f64 {
+        (guess as usize).min(n)
+    } else {
+        k + 1
+    };
+    while j > k + 1 && !fits(j - 1) {
+        j -= 1;
+    }
+    while j < n && fits(j) {
+        j += 1;
+    }
+    Some(j)
+}
+
+/// The recording schedule of a run: the next sample index to record (multiples of `every`,
+/// and always the last step `n`).
+struct Schedule {
+    next: usize,
+    every: usize,
+    n: usize,
+}
+
+impl Schedule {
+    #[inline(always)]
+    fn advance(&mut self) {
+        self.next = if self.next == self.n {
+            usize::MAX
         } else {
-            t0 + (k + 1) as f64 * dt
+            (self.next + self.every).min(self.n)
         };
-        stepper.advance(input, t, t + 0.5 * dt, t1, dt);
-        if let Some(state) = stepper.first_non_finite() {
-            return Err(Error::Diverged {
-                time: t1,
-                step: k + 1,
-                state,
-            });
+    }
+}
+
+/// Steps `k..end` (held or not), recording on schedule when `rec` is given, checking every
+/// step when `check` (returns `true` when the last live lane failed).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn steps<const HELD: bool, K: Stepper, I: Input + ?Sized, S: Sink>(
+    stepper: &mut K,
+    input: &I,
+    grid: &Grid,
+    dt: f64,
+    (k, end): (usize, usize),
+    mut rec: Option<(&mut Schedule, &mut S)>,
+    check: Option<(&mut [Result<()>], &mut usize)>,
+) -> bool {
+    let mut check = check;
+    for j in k..end {
+        let (t, tm, t1) = times(grid, dt, j);
+        if HELD {
+            stepper.advance_held(input, t, tm, t1, dt);
+        } else {
+            stepper.advance(input, t, tm, t1, dt);
         }
-        countdown -= 1;
-        if countdown == 0 || k + 1 == n_steps {
-            stepper.record(sink, t1);
-            countdown = every;
+        if let Some((status, live)) = check.as_mut()
+            && fail_now(stepper, grid, status, live, j)
+            && **live == 0
+        {
+            return true;
+        }
+        if let Some((schedule, sink)) = rec.as_mut()
+            && j + 1 == schedule.next
+        {
+            stepper.record(*sink, t1);
+            schedule.advance();
         }
     }
-    Ok(())
+    false
+}
+
+/// Fails the live lanes whose state is not finite after step `j`; returns whether any was.
+fn fail_now<K: Stepper>(
+    stepper: &mut K,
+    grid: &Grid,
+    status: &mut [Result<()>],
+    live: &mut usize,
+    j: usize,
+) -> bool {
+    let mut any = false;
+    for (l, s) in status.iter_mut().enumerate() {
+        if s.is_ok()
+            && let Some(state) = stepper.first_non_finite_in(l)
+        {
+            *s = Err(Error::Diverged {
+                time: grid.time(j + 1),
+                step: j + 1,
+                state,
+            });
+            stepper.drop_lane(l);
+            *live -= 1;
+            any = true;
+        }
+    }
+    any
+}
+
+/// Runs `stepper` (with `status.len()` lanes) over `grid`, recording into `sink`; `status[l]`
+/// becomes [`Error::Diverged`] for a lane whose state stops being finite (the other lanes run
+/// on). `input` plans held segments (for a lane group: the lanes' inputs as one signal).
+#[inline(always)]
+pub(crate) fn drive_lanes<K: Stepper, I: Input + ?Sized, S: Sink>(
+    stepper: &mut K,
+    input: &I,
+    grid: &Grid,
+    sink: &mut S,
+    status: &mut [Result<()>],
+) {
+    let (n, dt) = (grid.n_steps, grid.dt());
+    stepper.begin(input, grid.t0);
+    stepper.record(sink, grid.t0);
+    let strict = sink.strict();
+    let every = sink.every().max(1);
+    let mut schedule = Schedule {
+        next: every.min(n),
+        every,
+        n,
+    };
+    let mut live = status.len();
+    let mut k = 0;
+    while k < n && live > 0 {
+        // a held segment, or general steps up to the next plan
+        let held = if K::HOLDS {
+            held_segment(input, grid, dt, k)
+        } else {
+            None
+        };
+        let seg_end = match held {
+            Some(j) => {
+                stepper.hold();
+                j
+            }
+            None => n.min(k + CHECK_EVERY),
+        };
+        while k < seg_end && live > 0 {
+            let mut end = seg_end.min(k + CHECK_EVERY);
+            if strict {
+                end = end.min(schedule.next);
+            }
+            let replay = K::ABSORBING && end - k > 1;
+            if replay {
+                stepper.save();
+            }
+            let rec = (!strict).then_some((&mut schedule, &mut *sink));
+            let check = (!K::ABSORBING).then_some((&mut *status, &mut live));
+            let stop = match held {
+                Some(_) => steps::<true, _, _, _>(stepper, input, grid, dt, (k, end), rec, check),
+                None => steps::<false, _, _, _>(stepper, input, grid, dt, (k, end), rec, check),
+            };
+            if stop {
+                return;
+            }
+            if K::ABSORBING
+                && (0..status.len())
+                    .any(|l| status[l].is_ok() && stepper.first_non_finite_in(l).is_some())
+            {
+                if replay {
+                    // redo the block step by step to the first non-finite step of each
+                    // failing lane (the other lanes repeat their numbers)
+                    stepper.restore();
+                    let check = Some((&mut *status, &mut live));
+                    let none = None::<(&mut Schedule, &mut S)>;
+                    match held {
+                        Some(_) => {
+                            steps::<true, _, _, _>(stepper, input, grid, dt, (k, end), none, check)
+                        }
+                        None => {
+                            steps::<false, _, _, _>(stepper, input, grid, dt, (k, end), none, check)
+                        }
+                    };
+                } else {
+                    fail_now(stepper, grid, status, &mut live, end - 1);
+                }
+                if live == 0 {
+                    return;
+                }
+            }
+            if strict && end == schedule.next {
+                let (_, _, t1) = times(grid, dt, end - 1);
+                stepper.record(sink, t1);
+                schedule.advance();
+            }
+            k = end;
+        }
+    }
 }

@@ -8,6 +8,11 @@
 //!
 //! Discontinuous signals ([`StepInput`], [`Pulse`], zero-order hold) take their new value *at* the
 //! switching time (`u(start) = amplitude`).
+//!
+//! **Piecewise-constant signals say so.** [`Input::constant_until`] tells a run how long the
+//! input keeps its present value; over such an interval an LTI run takes one input term a step
+//! instead of evaluating the input twice a step and applying three input terms. It changes the
+//! speed only: a run gives the same numbers, bit for bit, whether its input says it or not.
 
 use crate::error::{Error, Result};
 
@@ -21,6 +26,33 @@ pub trait Input {
     /// Writes `u(t)` into `u`, whose length the simulator makes `self.n_inputs()`. The
     /// signals of this module write what fits into a slice of another length and never panic.
     fn eval(&self, t: f64, u: &mut [f64]);
+    /// A time `τ ≥ t` up to which the input keeps the value it has at `t`: `u(s) = u(t)`, bit
+    /// for bit, for every `s` in `[t, τ)` (`f64::INFINITY`: from `t` on). The default, `t`,
+    /// says nothing; a run then samples the input at every stage time.
+    ///
+    /// A run asks at the start of an interval and, while `τ` lies ahead, steps with the value
+    /// at `t` without evaluating the input again: a `τ` that is too late makes it use a wrong
+    /// input. The signals of this module answer exactly (a step, a pulse, a constant, zero,
+    /// zero-order-hold samples and a ramp before it starts; combinations of them).
+    ///
+    /// ```
+    /// use dynsys::sim::{Input, StepInput};
+    /// let u = StepInput { amplitude: 2.0, start: 1.0 };
+    /// assert_eq!(u.constant_until(0.25), 1.0);            // 0 until the step
+    /// assert_eq!(u.constant_until(1.0), f64::INFINITY);   // 2 from then on
+    /// assert_eq!((|t: f64| t.sin()).constant_until(0.5), 0.5); // a closure says nothing
+    /// ```
+    #[inline(always)]
+    fn constant_until(&self, t: f64) -> f64 {
+        t
+    }
+}
+
+/// `τ` for a signal with the value `before` on `(-∞, start)` and something else from `start`
+/// on, at `t < start`: constant until `start`.
+#[inline(always)]
+fn until_switch(t: f64, start: f64) -> f64 {
+    if start > t { start } else { t }
 }
 
 impl<F: Fn(f64) -> f64> Input for F {
@@ -46,6 +78,10 @@ impl Input for Zero {
     #[inline(always)]
     fn eval(&self, _t: f64, u: &mut [f64]) {
         u.fill(0.0);
+    }
+    #[inline(always)]
+    fn constant_until(&self, _t: f64) -> f64 {
+        f64::INFINITY
     }
 }
 
@@ -80,6 +116,14 @@ impl Input for StepInput {
             *v = if t >= self.start { self.amplitude } else { 0.0 };
         }
     }
+    #[inline(always)]
+    fn constant_until(&self, t: f64) -> f64 {
+        if t >= self.start {
+            f64::INFINITY
+        } else {
+            until_switch(t, self.start)
+        }
+    }
 }
 
 /// A ramp of `slope` starting at `start`: `u(t) = slope (t − start)` for `t >= start`, 0 before.
@@ -103,6 +147,14 @@ impl Input for Ramp {
             } else {
                 0.0
             };
+        }
+    }
+    #[inline(always)]
+    fn constant_until(&self, t: f64) -> f64 {
+        if t >= self.start {
+            t // rising (a zero slope still gives 0 · (t − start), whose sign may change)
+        } else {
+            until_switch(t, self.start)
         }
     }
 }
@@ -155,6 +207,19 @@ impl Input for Pulse {
             };
         }
     }
+    #[inline(always)]
+    fn constant_until(&self, t: f64) -> f64 {
+        let end = self.start + self.width;
+        if t < self.start {
+            until_switch(t, self.start)
+        } else if t < end {
+            end
+        } else if t >= end {
+            f64::INFINITY
+        } else {
+            t // NaN times or bounds: say nothing
+        }
+    }
 }
 
 /// Constant inputs: `u(t) = values` (one value per input).
@@ -170,6 +235,10 @@ impl Input for Constant {
         for (v, c) in u.iter_mut().zip(&self.0) {
             *v = *c;
         }
+    }
+    #[inline(always)]
+    fn constant_until(&self, _t: f64) -> f64 {
+        f64::INFINITY
     }
 }
 
@@ -290,6 +359,17 @@ impl Input for Sampled {
             };
         }
     }
+    fn constant_until(&self, t: f64) -> f64 {
+        // number of samples at or before t, as `eval` counts them
+        let k = self.times.partition_point(|&s| s <= t);
+        if k == self.times.len() {
+            f64::INFINITY // the last value holds
+        } else if k == 0 || self.hold == Hold::Zoh {
+            until_switch(t, self.times[k]) // held until the next sample time
+        } else {
+            t // interpolating
+        }
+    }
 }
 
 /// A vector of input signals, each writing its own inputs one after the other (a MIMO input
@@ -347,6 +427,12 @@ impl Input for Inputs {
             at += k;
         }
     }
+    fn constant_until(&self, t: f64) -> f64 {
+        self.parts
+            .iter()
+            .map(|p| p.constant_until(t))
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 impl<A: Input, B: Input> Input for (A, B) {
@@ -358,6 +444,10 @@ impl<A: Input, B: Input> Input for (A, B) {
         let (a, b) = u.split_at_mut(self.0.n_inputs().min(u.len()));
         self.0.eval(t, a);
         self.1.eval(t, b);
+    }
+    #[inline(always)]
+    fn constant_until(&self, t: f64) -> f64 {
+        self.0.constant_until(t).min(self.1.constant_until(t))
     }
 }
 
@@ -372,6 +462,11 @@ impl<A: Input, B: Input, C: Input> Input for (A, B, C) {
         self.0.eval(t, a);
         self.1.eval(t, b);
         self.2.eval(t, c);
+    }
+    #[inline(always)]
+    fn constant_until(&self, t: f64) -> f64 {
+        let ab = self.0.constant_until(t).min(self.1.constant_until(t));
+        ab.min(self.2.constant_until(t))
     }
 }
 
@@ -418,5 +513,9 @@ impl<I: Input> Input for OnInput<I> {
         if self.index < u.len() {
             self.signal.eval(t, &mut u[self.index..self.index + 1]);
         }
+    }
+    #[inline(always)]
+    fn constant_until(&self, t: f64) -> f64 {
+        self.signal.constant_until(t)
     }
 }

@@ -29,17 +29,23 @@
 //! cancellation of forming `M` and subtracting the identity; [`LtiPropagator::m`] is
 //! `I + (M − I)` rounded.
 //!
-//! Small models (1–4 states, 1–2 inputs, 1–4 outputs) run in a fixed-size stepper
-//! (`nalgebra::SMatrix`, sizes known at compile time, chosen once per run);
-//! larger ones stack `[M N0 N1 N2]` into one matrix and take one matrix–vector product a
-//! step. Each stepper samples the input straight into the vector it multiplies.
+//! # The steppers
+//! Runs step in increment form, `x⁺ = x + (M − I) x + g` with `g = N0 u(t) + N1 u(t + h/2) +
+//! N2 u(t + h)` (one term `g` a step while the input is held), the state split into a large
+//! part that changes every few steps and a small part that takes the increments, so that long
+//! runs with small steps do not drift by rounding (the split form, `sim/lanes.rs`). Models of
+//! 1–16 states run in the fixed-size stepper of `sim/lanes.rs` (sizes known at compile time,
+//! chosen once per run; the lane batches of `Rk4::run_batch` are the same stepper with several
+//! variants in lockstep), larger ones in [`General`] (the same arithmetic on heap vectors, a
+//! matrix–vector product four columns at a time).
 
-use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use nalgebra::DMatrix;
 
-use super::driver::{Stepper, drive, first_non_finite};
+use super::driver::{Stepper, drive};
 use super::grid::Grid;
 use super::input::Input;
 use super::kernel::{Stages, increment, stages};
+use super::lanes::{Driven, FOLD_EVERY, LaneParts, Lanes, MAX_FIXED_N, Sampler, two_sum};
 use super::plumbing::Sink;
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
@@ -219,17 +225,12 @@ impl LtiPropagator {
     }
 }
 
-/// Largest sizes run by the fixed-size steppers.
-const MAX_FIXED_N: usize = 4;
-const MAX_FIXED_M: usize = 2;
-const MAX_FIXED_P: usize = 4;
-
 /// An LTI stepper whose state and outputs can be read, and which can be stepped with input
 /// samples given from outside (by the exact-delay runs, which step the core of a delay model
 /// with inputs `[u; w]` they compute themselves).
 pub(crate) trait LtiStepper: Stepper {
     /// The current state.
-    fn state(&self) -> &[f64];
+    fn state(&mut self) -> &[f64];
     /// One step with the given samples `u(t)`, `u(t + dt/2)`, `u(t + dt)`.
     fn advance_with(&mut self, u0: &[f64], um: &[f64], u1: &[f64]);
     /// `C x + D u` at the current state.
@@ -245,7 +246,101 @@ pub(crate) trait WithStepper {
     fn with<K: LtiStepper>(self, stepper: K) -> Self::Out;
 }
 
-/// Builds the stepper of `model` for step `h` from `x0` — a fixed-size one for small models —
+/// The parts of the lane of `model` with propagator `prop`, from `x0`.
+pub(crate) fn lane_parts<'a>(
+    prop: &'a LtiPropagator,
+    model: &'a StateSpace,
+    x0: &'a [f64],
+) -> LaneParts<'a> {
+    LaneParts {
+        mi: &prop.mi,
+        n0: &prop.n0,
+        n1: &prop.n1,
+        n2: &prop.n2,
+        c: model.c(),
+        d: model.d(),
+        x0,
+    }
+}
+
+/// Evaluates `$body` with `$N` a constant equal to the model size `$n` when it is in
+/// `1..=MAX_FIXED_N` (the fixed-size stepper's sizes), `$other` otherwise: the one dispatch
+/// from a run-time size to the fixed-size stepper.
+macro_rules! with_fixed_size {
+    ($n:expr, $N:ident => $body:expr, _ => $other:expr) => {
+        match $n {
+            1 => {
+                const $N: usize = 1;
+                $body
+            }
+            2 => {
+                const $N: usize = 2;
+                $body
+            }
+            3 => {
+                const $N: usize = 3;
+                $body
+            }
+            4 => {
+                const $N: usize = 4;
+                $body
+            }
+            5 => {
+                const $N: usize = 5;
+                $body
+            }
+            6 => {
+                const $N: usize = 6;
+                $body
+            }
+            7 => {
+                const $N: usize = 7;
+                $body
+            }
+            8 => {
+                const $N: usize = 8;
+                $body
+            }
+            9 => {
+                const $N: usize = 9;
+                $body
+            }
+            10 => {
+                const $N: usize = 10;
+                $body
+            }
+            11 => {
+                const $N: usize = 11;
+                $body
+            }
+            12 => {
+                const $N: usize = 12;
+                $body
+            }
+            13 => {
+                const $N: usize = 13;
+                $body
+            }
+            14 => {
+                const $N: usize = 14;
+                $body
+            }
+            15 => {
+                const $N: usize = 15;
+                $body
+            }
+            16 => {
+                const $N: usize = 16;
+                $body
+            }
+            _ => $other,
+        }
+    };
+}
+pub(crate) use with_fixed_size;
+const _: () = assert!(MAX_FIXED_N == 16);
+
+/// Builds the stepper of `model` for step `h` from `x0` — the fixed-size one for 1–16 states —
 /// and hands it to `job`.
 pub(crate) fn with_stepper<W: WithStepper>(
     model: &StateSpace,
@@ -253,57 +348,11 @@ pub(crate) fn with_stepper<W: WithStepper>(
     x0: &[f64],
     job: W,
 ) -> W::Out {
-    let (n, m, p) = (model.n_states(), model.n_inputs(), model.n_outputs());
     let prop = LtiPropagator::compute(model, h);
-    if (1..=MAX_FIXED_N).contains(&n)
-        && (1..=MAX_FIXED_M).contains(&m)
-        && (1..=MAX_FIXED_P).contains(&p)
-    {
-        macro_rules! dispatch {
-            ($(($nn:literal, $mm:literal, $pp:literal)),*) => {
-                match (n, m, p) {
-                    $( ($nn, $mm, $pp) => job.with(Fixed::<$nn, $mm, $pp>::new(&prop, model, x0)), )*
-                    _ => job.with(General::new(&prop, model, x0)),
-                }
-            };
-        }
-        dispatch!(
-            (1, 1, 1),
-            (1, 1, 2),
-            (1, 1, 3),
-            (1, 1, 4),
-            (1, 2, 1),
-            (1, 2, 2),
-            (1, 2, 3),
-            (1, 2, 4),
-            (2, 1, 1),
-            (2, 1, 2),
-            (2, 1, 3),
-            (2, 1, 4),
-            (2, 2, 1),
-            (2, 2, 2),
-            (2, 2, 3),
-            (2, 2, 4),
-            (3, 1, 1),
-            (3, 1, 2),
-            (3, 1, 3),
-            (3, 1, 4),
-            (3, 2, 1),
-            (3, 2, 2),
-            (3, 2, 3),
-            (3, 2, 4),
-            (4, 1, 1),
-            (4, 1, 2),
-            (4, 1, 3),
-            (4, 1, 4),
-            (4, 2, 1),
-            (4, 2, 2),
-            (4, 2, 3),
-            (4, 2, 4)
-        )
-    } else {
-        job.with(General::new(&prop, model, x0))
-    }
+    let parts = [lane_parts(&prop, model, x0)];
+    with_fixed_size!(model.n_states(),
+        N => job.with(Lanes::<N, 1, Driven>::new(&parts, Driven)),
+        _ => job.with(General::new(&prop, model, x0)))
 }
 
 /// Drives an LTI stepper over a grid into a sink.
@@ -332,183 +381,263 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
     with_stepper(model, h, x0, Drive { input, grid, sink })
 }
 
-/// Fixed-size stepper: N states, M inputs, P outputs, all known at compile time.
-struct Fixed<const N: usize, const M: usize, const P: usize> {
-    m: SMatrix<f64, N, N>,
-    n0: SMatrix<f64, N, M>,
-    n1: SMatrix<f64, N, M>,
-    n2: SMatrix<f64, N, M>,
-    c: SMatrix<f64, P, N>,
-    d: SMatrix<f64, P, M>,
-    x: SVector<f64, N>,
-    /// the input at the start of the step (after a step: at its end)
-    u0: SVector<f64, M>,
-}
-
-/// `src` as a fixed-size matrix (the caller guarantees the sizes match).
-fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
-    SMatrix::<f64, R, C>::from_fn(|i, j| src[(i, j)])
-}
-
-impl<const N: usize, const M: usize, const P: usize> Fixed<N, M, P> {
-    fn new(prop: &LtiPropagator, model: &StateSpace, x0: &[f64]) -> Self {
-        Fixed {
-            m: fixed(&prop.m),
-            n0: fixed(&prop.n0),
-            n1: fixed(&prop.n1),
-            n2: fixed(&prop.n2),
-            c: fixed(model.c()),
-            d: fixed(model.d()),
-            x: SVector::<f64, N>::from_column_slice(x0),
-            u0: SVector::zeros(),
-        }
-    }
-
-    #[inline(always)]
-    fn step(&mut self, um: &SVector<f64, M>, u1: &SVector<f64, M>) {
-        self.x = self.m * self.x + self.n0 * self.u0 + self.n1 * um + self.n2 * u1;
-        self.u0 = *u1;
-    }
-}
-
-impl<const N: usize, const M: usize, const P: usize> Stepper for Fixed<N, M, P> {
-    #[inline(always)]
-    fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
-        input.eval(t0, self.u0.as_mut_slice());
-    }
-    #[inline(always)]
-    fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, tm: f64, t1: f64, _dt: f64) {
-        let (mut um, mut u1) = (SVector::<f64, M>::zeros(), SVector::<f64, M>::zeros());
-        input.eval(tm, um.as_mut_slice());
-        input.eval(t1, u1.as_mut_slice());
-        self.step(&um, &u1);
-    }
-    #[inline(always)]
-    fn first_non_finite(&self) -> Option<usize> {
-        first_non_finite(self.x.as_slice())
-    }
-    #[inline(always)]
-    fn record<S: Sink>(&mut self, sink: &mut S, t: f64) {
-        let y = self.c * self.x + self.d * self.u0;
-        sink.record(t, self.x.as_slice(), y.as_slice());
-    }
-}
-
-impl<const N: usize, const M: usize, const P: usize> LtiStepper for Fixed<N, M, P> {
-    fn state(&self) -> &[f64] {
-        self.x.as_slice()
+impl<const N: usize, S: Sampler> LtiStepper for Lanes<N, 1, S> {
+    fn state(&mut self) -> &[f64] {
+        self.state_of(0)
     }
     fn advance_with(&mut self, u0: &[f64], um: &[f64], u1: &[f64]) {
-        self.u0.copy_from_slice(u0);
-        let um = SVector::<f64, M>::from_column_slice(um);
-        let u1 = SVector::<f64, M>::from_column_slice(u1);
-        self.step(&um, &u1);
+        Lanes::advance_with(self, u0, um, u1)
     }
     fn output_into(&mut self, u: &[f64], y: &mut [f64]) {
-        let v = self.c * self.x + self.d * SVector::<f64, M>::from_column_slice(u);
-        y.copy_from_slice(v.as_slice());
+        Lanes::output_into(self, u, y)
     }
 }
 
-/// General stepper: `z = [x; u0; um; u1]`, `x+ = [M N0 N1 N2] z` (one matrix–vector product),
-/// `y = [C D] [x; u0]` (`cd` holds `[C D]ᵀ`, a column per output). The input is sampled
-/// straight into `z`.
+/// The stepper of models of any size (above the fixed sizes, and static gains): the split
+/// form of `sim/lanes.rs` on heap vectors, `x̃⁺ = P x̃ + ((g + q) + x̃)` with `P = M − I`
+/// (a matrix–vector product four columns at a time), a fold of `x̃` into `X` every
+/// [`FOLD_EVERY`] steps.
 struct General {
-    mn: DMatrix<f64>,
-    cd: DMatrix<f64>,
-    n: usize,
-    m: usize,
-    z: DVector<f64>,
-    /// the next state
-    xn: Vec<f64>,
-    y: DVector<f64>,
+    /// `M − I`, column-major
+    p: DMatrix<f64>,
+    n0: DMatrix<f64>,
+    n1: DMatrix<f64>,
+    n2: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+    st: GeneralState,
+    saved: GeneralState,
+    /// `g` of a held input
+    g: Vec<f64>,
+    /// `g + q` of the current general step
+    gq: Vec<f64>,
+    um: Vec<f64>,
+    u1: Vec<f64>,
+    /// the next small part (scratch)
+    next: Vec<f64>,
+    x_out: Vec<f64>,
+    y_out: Vec<f64>,
+}
+
+/// What a replay of [`General`] restores.
+#[derive(Clone)]
+struct GeneralState {
+    xhi: Vec<f64>,
+    xlo: Vec<f64>,
+    /// `P X`
+    q: Vec<f64>,
+    /// `g + q` of a held input
+    gq: Vec<f64>,
+    /// steps done, the step after which the next fold comes, and whether the state is still
+    /// exactly at rest since the start (the fold count then has not begun: `sim/lanes.rs`)
+    steps: usize,
+    fold_at: usize,
+    resting: bool,
+    /// the input at the start of the step
+    u0: Vec<f64>,
+}
+
+impl GeneralState {
+    fn copy_from(&mut self, o: &GeneralState) {
+        self.xhi.copy_from_slice(&o.xhi);
+        self.xlo.copy_from_slice(&o.xlo);
+        self.q.copy_from_slice(&o.q);
+        self.gq.copy_from_slice(&o.gq);
+        (self.steps, self.fold_at, self.resting) = (o.steps, o.fold_at, o.resting);
+        self.u0.copy_from_slice(&o.u0);
+    }
 }
 
 impl General {
     fn new(prop: &LtiPropagator, model: &StateSpace, x0: &[f64]) -> Self {
         let (n, m, p) = (model.n_states(), model.n_inputs(), model.n_outputs());
-        let mut mn = DMatrix::zeros(n, n + 3 * m);
-        mn.columns_mut(0, n).copy_from(&prop.m);
-        mn.columns_mut(n, m).copy_from(&prop.n0);
-        mn.columns_mut(n + m, m).copy_from(&prop.n1);
-        mn.columns_mut(n + 2 * m, m).copy_from(&prop.n2);
-        // stored transposed, (n + m) × p, so the output is p dot products (gemv_tr)
-        let mut cd = DMatrix::zeros(n + m, p);
-        cd.rows_mut(0, n).copy_from(&model.c().transpose());
-        cd.rows_mut(n, m).copy_from(&model.d().transpose());
-        let mut z = DVector::<f64>::zeros(n + 3 * m);
-        z.as_mut_slice()[..n].copy_from_slice(x0);
-        General {
-            mn,
-            cd,
-            n,
-            m,
-            z,
-            xn: vec![0.0; n],
-            y: DVector::zeros(p),
+        let st = GeneralState {
+            xhi: x0.to_vec(),
+            xlo: vec![0.0; n],
+            q: vec![0.0; n],
+            gq: vec![0.0; n],
+            steps: 0,
+            fold_at: FOLD_EVERY,
+            resting: x0.iter().all(|v| *v == 0.0),
+            u0: vec![0.0; m],
+        };
+        let mut s = General {
+            p: prop.mi.clone(),
+            n0: prop.n0.clone(),
+            n1: prop.n1.clone(),
+            n2: prop.n2.clone(),
+            c: model.c().clone(),
+            d: model.d().clone(),
+            saved: st.clone(),
+            st,
+            g: vec![0.0; n],
+            gq: vec![0.0; n],
+            um: vec![0.0; m],
+            u1: vec![0.0; m],
+            next: vec![0.0; n],
+            x_out: vec![0.0; n],
+            y_out: vec![0.0; p],
+        };
+        s.fold();
+        s
+    }
+
+    /// `X, x̃ ← two_sum(X, x̃)`, `q = P X`, `g + q`.
+    fn fold(&mut self) {
+        let st = &mut self.st;
+        for (hi, lo) in st.xhi.iter_mut().zip(st.xlo.iter_mut()) {
+            (*hi, *lo) = two_sum(*hi, *lo);
+        }
+        matvec(&mut st.q, self.p.as_slice(), &st.xhi);
+        for ((gq, g), q) in st.gq.iter_mut().zip(&self.g).zip(&st.q) {
+            *gq = g + q;
         }
     }
 
-    /// `x+ = [M N0 N1 N2] z`; then the end sample becomes the next start sample.
-    #[inline(always)]
-    fn step(&mut self) {
-        let (n, m) = (self.n, self.m);
-        let zs = self.z.as_mut_slice();
-        matvec(&mut self.xn, self.mn.as_slice(), zs);
-        zs[..n].copy_from_slice(&self.xn);
-        zs.copy_within(n + 2 * m..n + 3 * m, n);
+    /// `g = Σ_j ((N0_j u0_j + N1_j um_j) + N2_j u1_j)` into `g`.
+    fn input_term(&self, u0: &[f64], um: &[f64], u1: &[f64], g: &mut [f64]) {
+        let n = g.len();
+        for (j, ((a, b), c)) in u0.iter().zip(um).zip(u1).enumerate() {
+            let cols = (
+                &self.n0.as_slice()[j * n..(j + 1) * n],
+                &self.n1.as_slice()[j * n..(j + 1) * n],
+                &self.n2.as_slice()[j * n..(j + 1) * n],
+            );
+            for (i, gi) in g.iter_mut().enumerate() {
+                let t = (cols.0[i] * a + cols.1[i] * b) + cols.2[i] * c;
+                *gi = if j == 0 { t } else { *gi + t };
+            }
+        }
+        if u0.is_empty() {
+            g.fill(0.0);
+        }
     }
 
-    /// `y = [C D] [x; u0]` into `self.y`.
+    /// `x̃ ← P x̃ + (gq + x̃)` (`gq` the held one, or `self.gq` of this step), then a fold on
+    /// schedule.
     #[inline(always)]
-    fn outputs(&mut self) {
-        let (n, m) = (self.n, self.m);
-        self.y.gemv_tr(1.0, &self.cd, &self.z.rows(0, n + m), 0.0);
+    fn kernel(&mut self, held: bool) {
+        let st = &mut self.st;
+        matvec(&mut self.next, self.p.as_slice(), &st.xlo);
+        let gq = if held { &st.gq } else { &self.gq };
+        for ((v, g), lo) in self.next.iter_mut().zip(gq).zip(&st.xlo) {
+            *v += g + lo;
+        }
+        std::mem::swap(&mut st.xlo, &mut self.next);
+        st.steps += 1;
+        if st.resting {
+            if st.xlo.iter().all(|v| *v == 0.0) {
+                st.fold_at = st.steps + FOLD_EVERY;
+            } else {
+                st.resting = false;
+            }
+        }
+        if st.steps == st.fold_at {
+            st.fold_at += FOLD_EVERY;
+            self.fold();
+        }
+    }
+
+    /// A general step with the samples `st.u0`, `um`, `u1`; then `u0 ← u1`.
+    #[inline(always)]
+    fn general_step(&mut self) {
+        let mut g = std::mem::take(&mut self.gq);
+        self.input_term(&self.st.u0, &self.um, &self.u1, &mut g);
+        for (gi, q) in g.iter_mut().zip(&self.st.q) {
+            *gi += q;
+        }
+        self.gq = g;
+        self.kernel(false);
+        std::mem::swap(&mut self.st.u0, &mut self.u1);
+    }
+
+    fn materialize(&mut self) {
+        for ((x, hi), lo) in self.x_out.iter_mut().zip(&self.st.xhi).zip(&self.st.xlo) {
+            *x = hi + lo;
+        }
+    }
+
+    /// `y = C x + D u` (state in `x_out`) into `y_out`.
+    fn outputs(&mut self, u: &[f64]) {
+        let (p, n) = (self.y_out.len(), self.x_out.len());
+        for r in 0..p {
+            let mut acc = if n == 0 {
+                0.0
+            } else {
+                self.c[(r, 0)] * self.x_out[0]
+            };
+            for j in 1..n {
+                acc += self.c[(r, j)] * self.x_out[j];
+            }
+            for (k, uk) in u.iter().enumerate() {
+                acc += self.d[(r, k)] * uk;
+            }
+            self.y_out[r] = acc;
+        }
     }
 }
 
 impl Stepper for General {
+    const ABSORBING: bool = true;
+    const HOLDS: bool = true;
+
     #[inline(always)]
     fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
-        let (n, m) = (self.n, self.m);
-        input.eval(t0, &mut self.z.as_mut_slice()[n..n + m]);
+        input.eval(t0, &mut self.st.u0);
     }
     #[inline(always)]
     fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, tm: f64, t1: f64, _dt: f64) {
-        let (n, m) = (self.n, self.m);
-        let zs = self.z.as_mut_slice();
-        input.eval(tm, &mut zs[n + m..n + 2 * m]);
-        input.eval(t1, &mut zs[n + 2 * m..n + 3 * m]);
-        self.step();
+        input.eval(tm, &mut self.um);
+        input.eval(t1, &mut self.u1);
+        self.general_step();
+    }
+    fn hold(&mut self) {
+        let mut g = std::mem::take(&mut self.g);
+        let u0 = &self.st.u0;
+        self.input_term(u0, u0, u0, &mut g);
+        for ((gq, gi), q) in self.st.gq.iter_mut().zip(&g).zip(&self.st.q) {
+            *gq = gi + q;
+        }
+        self.g = g;
     }
     #[inline(always)]
+    fn advance_held<I: Input + ?Sized>(&mut self, _: &I, _: f64, _: f64, _: f64, _: f64) {
+        self.kernel(true);
+    }
+    fn save(&mut self) {
+        self.saved.copy_from(&self.st);
+    }
+    fn restore(&mut self) {
+        self.st.copy_from(&self.saved);
+    }
     fn first_non_finite(&self) -> Option<usize> {
-        first_non_finite(&self.z.as_slice()[..self.n])
+        (0..self.st.xhi.len()).find(|&i| !(self.st.xhi[i] + self.st.xlo[i]).is_finite())
     }
     #[inline(always)]
     fn record<S: Sink>(&mut self, sink: &mut S, t: f64) {
-        self.outputs();
-        sink.record(t, &self.z.as_slice()[..self.n], self.y.as_slice());
+        self.materialize();
+        let u0 = std::mem::take(&mut self.st.u0);
+        self.outputs(&u0);
+        self.st.u0 = u0;
+        sink.record(t, &self.x_out, &self.y_out);
     }
 }
 
 impl LtiStepper for General {
-    fn state(&self) -> &[f64] {
-        &self.z.as_slice()[..self.n]
+    fn state(&mut self) -> &[f64] {
+        self.materialize();
+        &self.x_out
     }
     fn advance_with(&mut self, u0: &[f64], um: &[f64], u1: &[f64]) {
-        let (n, m) = (self.n, self.m);
-        let zs = self.z.as_mut_slice();
-        zs[n..n + m].copy_from_slice(u0);
-        zs[n + m..n + 2 * m].copy_from_slice(um);
-        zs[n + 2 * m..n + 3 * m].copy_from_slice(u1);
-        self.step();
+        self.st.u0.copy_from_slice(u0);
+        self.um.copy_from_slice(um);
+        self.u1.copy_from_slice(u1);
+        self.general_step();
     }
     fn output_into(&mut self, u: &[f64], y: &mut [f64]) {
-        let (n, m) = (self.n, self.m);
-        self.z.as_mut_slice()[n..n + m].copy_from_slice(u);
-        self.outputs();
-        y.copy_from_slice(self.y.as_slice());
+        self.materialize();
+        self.outputs(u);
+        y.copy_from_slice(&self.y_out);
     }
 }
 

@@ -56,6 +56,7 @@ mod driver;
 pub mod grid;
 pub mod input;
 mod kernel;
+mod lanes;
 pub mod lti;
 pub mod nonlinear;
 pub(crate) mod plumbing;

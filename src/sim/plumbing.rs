@@ -15,6 +15,20 @@ pub trait Sink {
     fn every(&self) -> usize;
     /// One recorded sample.
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]);
+    /// Whether every sample it receives must have a finite state (a closure sees what it is
+    /// handed; a response that a failed run leaves unspecified may receive a few samples
+    /// past the divergence, which lets the driver check the state every few steps instead of
+    /// every step).
+    fn strict(&self) -> bool {
+        true
+    }
+    /// One recorded sample of lane `lane` of a lane group (the sink of one lane, or the sinks
+    /// of a group, one per lane).
+    #[inline(always)]
+    fn record_lane(&mut self, lane: usize, t: f64, x: &[f64], y: &[f64]) {
+        let _ = lane;
+        self.record(t, x, y)
+    }
 }
 
 /// Runs a system into a sink (the part of a run that does not depend on the destination).

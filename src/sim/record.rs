@@ -131,8 +131,8 @@ impl plumbing::Destination for Reuse<'_> {
     type Output = ();
     fn receive<R: Runner>(self, every: usize, shape: Shape, runner: R) -> Result<()> {
         let ns = shape.grid.n_recorded(every);
-        let mut rec = self.0.recorder(shape.n_states, shape.n_outputs, ns, every);
-        runner.run(&mut rec)
+        let sizes = (shape.n_states, shape.n_outputs, ns, every);
+        self.0.record_with(sizes, |rec| runner.run(rec))
     }
 }
 

@@ -1,6 +1,7 @@
 //! [`Response`]: the samples of a run, each signal a contiguous slice.
 
 use std::io::Write;
+use std::mem::MaybeUninit;
 
 use super::plumbing::Sink;
 use super::step_info::{StepInfo, StepInfoOptions};
@@ -34,12 +35,18 @@ pub struct Response {
     n_samples: usize,
 }
 
-/// Writes samples into a [`Response`] sized beforehand. Holds the buffers as slices (not the
-/// response) so the compiler can keep their addresses in registers inside the loop.
+/// Writes samples into the storage of a [`Response`] (its vectors' spare capacity, written
+/// once: never filled first). Holds the buffers as slices (not the response) so the compiler
+/// can keep their addresses in registers inside the loop.
+///
+/// Invariant: samples `0..j` are written in full — `t[k]`, `x[i·ns + k]` for every `i < n`
+/// and `y[i·ns + k]` for every `i < p` — for each `k < j`.
 pub(crate) struct Recorder<'a> {
-    t: &'a mut [f64],
-    x: &'a mut [f64],
-    y: &'a mut [f64],
+    t: &'a mut [MaybeUninit<f64>],
+    x: &'a mut [MaybeUninit<f64>],
+    y: &'a mut [MaybeUninit<f64>],
+    n: usize,
+    p: usize,
     ns: usize,
     j: usize,
     every: usize,
@@ -49,41 +56,87 @@ impl Sink for Recorder<'_> {
     fn every(&self) -> usize {
         self.every
     }
+    fn strict(&self) -> bool {
+        false // a failed run leaves the response unspecified
+    }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
         let (j, ns) = (self.j, self.ns);
-        if j >= ns {
-            return; // cannot happen: a run records exactly n_samples samples
+        // cannot happen (a run records exactly n_samples samples of n states and p
+        // outputs), but the invariant must not depend on the caller
+        if j >= ns || x.len() != self.n || y.len() != self.p {
+            return;
         }
-        self.t[j] = t;
+        self.t[j].write(t);
         for (i, v) in x.iter().enumerate() {
-            self.x[i * ns + j] = *v;
+            self.x[i * ns + j].write(*v);
         }
         for (i, v) in y.iter().enumerate() {
-            self.y[i * ns + j] = *v;
+            self.y[i * ns + j].write(*v);
         }
         self.j = j + 1;
     }
 }
 
+impl Recorder<'_> {
+    /// Writes NaN into the samples `j..ns` a run did not record (it failed).
+    fn fill_rest(&mut self) {
+        let ns = self.ns;
+        for k in self.j..ns {
+            self.t[k].write(f64::NAN);
+            for i in 0..self.n {
+                self.x[i * ns + k].write(f64::NAN);
+            }
+            for i in 0..self.p {
+                self.y[i * ns + k].write(f64::NAN);
+            }
+        }
+        self.j = ns;
+    }
+}
+
 impl Response {
-    /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations)
-    /// and returns a recorder writing into it.
-    pub(crate) fn recorder(&mut self, n: usize, p: usize, ns: usize, every: usize) -> Recorder<'_> {
-        self.n_states = n;
-        self.n_outputs = p;
-        self.n_samples = ns;
-        self.t.resize(ns, 0.0);
-        self.x.resize(n * ns, 0.0);
-        self.y.resize(p * ns, 0.0);
-        Recorder {
-            t: &mut self.t,
-            x: &mut self.x,
-            y: &mut self.y,
+    /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations,
+    /// never filling what is about to be written) and runs `fill` with a recorder writing
+    /// into it. Samples a failed run did not record are NaN.
+    #[allow(unsafe_code)]
+    pub(crate) fn record_with<R>(
+        &mut self,
+        (n, p, ns, every): (usize, usize, usize, usize),
+        fill: impl FnOnce(&mut Recorder<'_>) -> R,
+    ) -> R {
+        let (nx, ny) = (n * ns, p * ns);
+        for (v, len) in [(&mut self.t, ns), (&mut self.x, nx), (&mut self.y, ny)] {
+            v.clear();
+            v.reserve_exact(len);
+        }
+        let mut rec = Recorder {
+            t: &mut self.t.spare_capacity_mut()[..ns],
+            x: &mut self.x.spare_capacity_mut()[..nx],
+            y: &mut self.y.spare_capacity_mut()[..ny],
+            n,
+            p,
             ns,
             j: 0,
             every,
+        };
+        let out = fill(&mut rec);
+        rec.fill_rest();
+        // SAFETY: each vector has capacity for its length (reserved above, on an empty
+        // vector) and every element below its length is initialised: by the recorder's
+        // invariant samples 0..j are written in full, and `fill_rest` wrote samples j..ns, so
+        // every `t[k]` (k < ns), `x[i·ns + k]` (i < n) and `y[i·ns + k]` (i < p) — that is
+        // every index below ns, n·ns and p·ns — holds a value. `rec` (the only borrow of the
+        // spare capacity) is dead here.
+        unsafe {
+            self.t.set_len(ns);
+            self.x.set_len(nx);
+            self.y.set_len(ny);
         }
+        self.n_states = n;
+        self.n_outputs = p;
+        self.n_samples = ns;
+        out
     }
 
     /// Sample times.

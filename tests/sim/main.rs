@@ -18,3 +18,4 @@ mod batch;
 mod core;
 mod inputs;
 mod reference;
+mod rounding;

@@ -1,0 +1,516 @@
+//! The fixed-size LTI stepper: `L` variants of one size (`N` states, known at compile time)
+//! stepped in lockstep, structure of arrays (`[state][lane]`), so each operation of a step
+//! is one operation over the lanes and the compiler vectorises it. A single run is the same
+//! stepper with one lane, so a variant in a lane group gives the numbers of its single run,
+//! bit for bit: every lane does the same operations in the same order.
+//!
+//! # The step in split form
+//! With `P = M − I` (computed directly by the stage kernel, see [`LtiPropagator`]) and
+//! `g = N0 u(t) + N1 u(t + h/2) + N2 u(t + h)` the RK4 step is the increment
+//! `x⁺ = x + P x + g`. The state is kept as a sum `x = X + x̃` of a part `X` that changes
+//! every [`FOLD_EVERY`] steps only and a small part `x̃` that takes the increments:
+//! ```text
+//! x̃⁺ = P x̃ + ((g + q) + x̃),    q = P X   (computed when X changes)
+//! ```
+//! Every [`FOLD_EVERY`] steps `X` absorbs `x̃` exactly (`X + x̃ = X' + x̃'` by Knuth's two-sum)
+//! and `q` is recomputed. The folds of a lane are counted from the step its state leaves
+//! exact rest (`x = 0`, if it starts there), so a run from rest whose input starts later is
+//! the earlier run shifted, to the bit (what exact delays of whole steps rely on); each lane
+//! of a group keeps its own count. The increments are rounded at the scale of `x̃` — a few steps' worth
+//! of change — instead of the scale of `x`, so long runs with small steps do not drift by
+//! rounding (the step as `x⁺ = M x + …` loses the digits of `hA` in `M`'s entries near 1, the
+//! plain increment form rounds at `|x|` every step); and the step costs the same as `M x + g`
+//! on the critical path: `x̃` joins the sum as a leaf next to `g + q`, not after it. The
+//! sum over `j` of `P_ij x̃_j` and that leaf is a fixed tree (up to four partial sums of every
+//! fourth column, then pairs), the same in every lane.
+//!
+//! A held input (the driver says so) computes `g` once with `u(t) = u(t + h/2) = u(t + h)`:
+//! the numbers of the general step with equal samples, one input term a step.
+//!
+//! [`LtiPropagator`]: super::lti::LtiPropagator
+
+use nalgebra::DMatrix;
+
+use super::driver::Stepper;
+use super::input::Input;
+use super::plumbing::Sink;
+
+/// Steps between two folds of the small part of the state into the large one (the small
+/// part then holds at most this many increments, so its rounding stays that many times
+/// below the state's; a fold costs a matrix–vector product).
+pub(crate) const FOLD_EVERY: usize = 64;
+
+/// Largest number of states run by the fixed-size stepper.
+pub(crate) const MAX_FIXED_N: usize = 16;
+
+/// `a + b = s + e` exactly, `s = fl(a + b)` (Knuth's two-sum, any order of magnitudes).
+#[inline(always)]
+pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// Where a lane's input samples come from: the input the driver hands the stepper (a single
+/// run), or the lane's own input (a lane group).
+pub(crate) trait Sampler {
+    /// Writes lane `lane`'s `u(t)` into `u`; `input` is the driver's.
+    fn eval<I: Input + ?Sized>(&self, lane: usize, input: &I, t: f64, u: &mut [f64]);
+}
+
+/// Samples the driver's input (a single run, one lane).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Driven;
+
+impl Sampler for Driven {
+    #[inline(always)]
+    fn eval<I: Input + ?Sized>(&self, _lane: usize, input: &I, t: f64, u: &mut [f64]) {
+        input.eval(t, u);
+    }
+}
+
+/// The inputs of the lanes of a group (the same signal for all, or one each). As an
+/// [`Input`] it is what the driver plans held segments with: constant while every lane's is.
+pub(crate) struct PerLane<'a, J: ?Sized, const L: usize> {
+    /// lane `l`'s input
+    pub inputs: [&'a J; L],
+    /// whether all lanes share one input
+    pub shared: bool,
+}
+
+impl<J: ?Sized, const L: usize> Clone for PerLane<'_, J, L> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<J: ?Sized, const L: usize> Copy for PerLane<'_, J, L> {}
+
+impl<J: Input + ?Sized, const L: usize> Sampler for PerLane<'_, J, L> {
+    #[inline(always)]
+    fn eval<I: Input + ?Sized>(&self, lane: usize, _input: &I, t: f64, u: &mut [f64]) {
+        self.inputs[lane].eval(t, u);
+    }
+}
+
+impl<J: Input + ?Sized, const L: usize> Input for PerLane<'_, J, L> {
+    fn n_inputs(&self) -> usize {
+        self.inputs[0].n_inputs()
+    }
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        self.inputs[0].eval(t, u);
+    }
+    fn constant_until(&self, t: f64) -> f64 {
+        if self.shared {
+            return self.inputs[0].constant_until(t);
+        }
+        self.inputs
+            .iter()
+            .map(|i| i.constant_until(t))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The matrices of one lane: `M − I`, `N0`, `N1`, `N2` of its propagator, `C`, `D` of its
+/// model, and its initial state.
+pub(crate) struct LaneParts<'a> {
+    pub mi: &'a DMatrix<f64>,
+    pub n0: &'a DMatrix<f64>,
+    pub n1: &'a DMatrix<f64>,
+    pub n2: &'a DMatrix<f64>,
+    pub c: &'a DMatrix<f64>,
+    pub d: &'a DMatrix<f64>,
+    pub x0: &'a [f64],
+}
+
+/// The state of a lane group (what a replay restores).
+#[derive(Clone, Copy)]
+struct State<const N: usize, const L: usize> {
+    /// the large part `X` of the state
+    xhi: [[f64; L]; N],
+    /// the small part `x̃`
+    xlo: [[f64; L]; N],
+    /// `q = P X`
+    q: [[f64; L]; N],
+    /// `g + q` of a held input
+    gq: [[f64; L]; N],
+    /// steps done
+    steps: usize,
+    /// the step after which lane `l` folds next, and the earliest of them
+    fold_at: [usize; L],
+    next_fold: usize,
+    /// lanes still exactly at rest since the start (their fold count has not begun)
+    resting: [bool; L],
+    any_resting: bool,
+}
+
+/// The fixed-size stepper of `L` lanes of `N` states (module docs). Inputs and outputs are
+/// any number (their terms are off the critical path of a step).
+pub(crate) struct Lanes<const N: usize, const L: usize, S> {
+    /// `P = M − I`, `[column j][row i][lane]`
+    p: [[[f64; L]; N]; N],
+    /// columns of `N0`, `N1`, `N2`, one per input: `[input j][row i][lane]`
+    n0: Vec<[[f64; L]; N]>,
+    n1: Vec<[[f64; L]; N]>,
+    n2: Vec<[[f64; L]; N]>,
+    /// rows of `C`, one per output: `[output r][state j][lane]`
+    c: Vec<[[f64; L]; N]>,
+    /// `D`, `[output r · m + input j][lane]`
+    d: Vec<[f64; L]>,
+    m: usize,
+    st: State<N, L>,
+    saved: State<N, L>,
+    /// `g` of a held input
+    g: [[f64; L]; N],
+    /// the input samples at the start, middle and end of a step, `[input j][lane]`
+    u0: Vec<[f64; L]>,
+    um: Vec<[f64; L]>,
+    u1: Vec<[f64; L]>,
+    saved_u0: Vec<[f64; L]>,
+    /// one lane's input samples (scratch)
+    ubuf: Vec<f64>,
+    /// one lane's state and outputs, as recorded (scratch)
+    x_out: [f64; N],
+    y_out: Vec<f64>,
+    /// lanes still recorded (real lanes that did not fail)
+    live: [bool; L],
+    sampler: S,
+}
+
+impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
+    /// The stepper of `parts.len()` lanes (at most `L`; lanes past them repeat the first and
+    /// are not recorded). Sizes are the caller's guarantee: `N` states, equal inputs and
+    /// outputs in every lane.
+    pub(crate) fn new(parts: &[LaneParts<'_>], sampler: S) -> Self {
+        let first = &parts[0];
+        let (m, p) = (first.n0.ncols(), first.c.nrows());
+        let lane = |l: usize| &parts[l.min(parts.len() - 1)];
+        let mut st = State {
+            xhi: [[0.0; L]; N],
+            xlo: [[0.0; L]; N],
+            q: [[0.0; L]; N],
+            gq: [[0.0; L]; N],
+            steps: 0,
+            fold_at: [FOLD_EVERY; L],
+            next_fold: FOLD_EVERY,
+            resting: std::array::from_fn(|l| lane(l).x0.iter().all(|v| *v == 0.0)),
+            any_resting: false,
+        };
+        st.any_resting = st.resting.iter().any(|r| *r);
+        let mut pm = [[[0.0; L]; N]; N];
+        let cols = |which: usize, count: usize| -> Vec<[[f64; L]; N]> {
+            let mat = |l: usize| match which {
+                0 => lane(l).n0,
+                1 => lane(l).n1,
+                _ => lane(l).n2,
+            };
+            (0..count)
+                .map(|j| std::array::from_fn(|i| std::array::from_fn(|l| mat(l)[(i, j)])))
+                .collect()
+        };
+        for l in 0..L {
+            let lp = lane(l);
+            for (j, col) in pm.iter_mut().enumerate() {
+                for (i, v) in col.iter_mut().enumerate() {
+                    v[l] = lp.mi[(i, j)];
+                }
+            }
+            for i in 0..N {
+                st.xhi[i][l] = lp.x0[i];
+            }
+        }
+        let c: Vec<[[f64; L]; N]> = (0..p)
+            .map(|r| std::array::from_fn(|j| std::array::from_fn(|l| lane(l).c[(r, j)])))
+            .collect();
+        let d: Vec<[f64; L]> = (0..p * m)
+            .map(|rj| std::array::from_fn(|l| lane(l).d[(rj / m, rj % m)]))
+            .collect();
+        let mut s = Lanes {
+            p: pm,
+            n0: cols(0, m),
+            n1: cols(1, m),
+            n2: cols(2, m),
+            c,
+            d,
+            m,
+            st,
+            saved: st,
+            g: [[0.0; L]; N],
+            u0: vec![[0.0; L]; m],
+            um: vec![[0.0; L]; m],
+            u1: vec![[0.0; L]; m],
+            saved_u0: vec![[0.0; L]; m],
+            ubuf: vec![0.0; m],
+            x_out: [0.0; N],
+            y_out: vec![0.0; p],
+            live: std::array::from_fn(|l| l < parts.len()),
+            sampler,
+        };
+        s.fold([true; L]);
+        s.saved = s.st;
+        s
+    }
+
+    /// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, and `g + q` for a held
+    /// input. (Inlined, as the steps' other bookkeeping: a call inside the stepping loop would
+    /// keep the state in memory instead of registers.)
+    #[inline(always)]
+    fn fold(&mut self, due: [bool; L]) {
+        let st = &mut self.st;
+        let mut q = [[0.0; L]; N];
+        for i in 0..N {
+            for l in 0..L {
+                if due[l] {
+                    (st.xhi[i][l], st.xlo[i][l]) = two_sum(st.xhi[i][l], st.xlo[i][l]);
+                }
+            }
+        }
+        for (col, xj) in self.p.iter().zip(&st.xhi) {
+            for (qi, pij) in q.iter_mut().zip(col) {
+                for l in 0..L {
+                    qi[l] += pij[l] * xj[l];
+                }
+            }
+        }
+        for i in 0..N {
+            for l in 0..L {
+                if due[l] {
+                    st.q[i][l] = q[i][l];
+                    st.gq[i][l] = self.g[i][l] + q[i][l];
+                }
+            }
+        }
+    }
+
+    /// After a step: lanes at rest that still are restart their fold count, the others stop
+    /// resting; the lanes whose count is up fold.
+    #[inline(always)]
+    fn after_step(&mut self) {
+        let st = &mut self.st;
+        st.steps += 1;
+        if st.any_resting {
+            for l in 0..L {
+                if st.resting[l] {
+                    if (0..N).all(|i| st.xlo[i][l] == 0.0) {
+                        st.fold_at[l] = st.steps + FOLD_EVERY;
+                    } else {
+                        st.resting[l] = false;
+                    }
+                }
+            }
+            st.any_resting = st.resting.iter().any(|r| *r);
+            st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
+        }
+        if st.steps == st.next_fold {
+            let due = std::array::from_fn(|l| st.fold_at[l] == st.steps);
+            for l in 0..L {
+                if due[l] {
+                    st.fold_at[l] += FOLD_EVERY;
+                }
+            }
+            st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
+            self.fold(due);
+        }
+    }
+
+    /// `x̃ ← P x̃ + (gq + x̃)`, then the bookkeeping of [`after_step`](Self::after_step).
+    #[inline(always)]
+    fn kernel(&mut self, gq: &[[f64; L]; N]) {
+        let x = &self.st.xlo;
+        let p = &self.p;
+        // up to four partial sums, of columns j ≡ c (mod K)
+        let k = if N < 4 { N } else { 4 };
+        let mut acc = [[[0.0; L]; N]; 4];
+        for c in 0..k {
+            for i in 0..N {
+                for l in 0..L {
+                    acc[c][i][l] = p[c][i][l] * x[c][l];
+                }
+            }
+        }
+        for j in k..N {
+            let c = j % k;
+            for i in 0..N {
+                for l in 0..L {
+                    acc[c][i][l] += p[j][i][l] * x[j][l];
+                }
+            }
+        }
+        let mut out = [[0.0; L]; N];
+        for i in 0..N {
+            for l in 0..L {
+                let leaf = gq[i][l] + x[i][l];
+                let a = |c: usize| acc[c][i][l];
+                // pairwise over the leaves (a0, …, a(k−1), leaf)
+                out[i][l] = match k {
+                    1 => a(0) + leaf,
+                    2 => (a(0) + leaf) + a(1),
+                    3 => (a(0) + a(2)) + (a(1) + leaf),
+                    _ => ((a(0) + a(3)) + a(2)) + (a(1) + leaf),
+                };
+            }
+        }
+        self.st.xlo = out;
+        self.after_step();
+    }
+
+    /// `g = Σ_j ((N0_j u0_j + N1_j um_j) + N2_j u1_j)` of the samples in `u0`, `um`, `u1`.
+    #[inline(always)]
+    fn input_term(&self, u0: &[[f64; L]], um: &[[f64; L]], u1: &[[f64; L]]) -> [[f64; L]; N] {
+        let mut g = [[0.0; L]; N];
+        for j in 0..self.m {
+            let (a, b, c) = (&self.n0[j], &self.n1[j], &self.n2[j]);
+            for i in 0..N {
+                for l in 0..L {
+                    let t = (a[i][l] * u0[j][l] + b[i][l] * um[j][l]) + c[i][l] * u1[j][l];
+                    g[i][l] = if j == 0 { t } else { g[i][l] + t };
+                }
+            }
+        }
+        g
+    }
+
+    /// Samples every lane's input at `t` into `u` (`[input][lane]`).
+    #[inline(always)]
+    fn sample<I: Input + ?Sized>(
+        sampler: &S,
+        ubuf: &mut [f64],
+        input: &I,
+        t: f64,
+        u: &mut [[f64; L]],
+    ) {
+        for l in 0..L {
+            sampler.eval(l, input, t, ubuf);
+            for (uj, v) in u.iter_mut().zip(ubuf.iter()) {
+                uj[l] = *v;
+            }
+        }
+    }
+
+    /// A general step with the samples in `u0`, `um`, `u1`; then `u0 ← u1`.
+    #[inline(always)]
+    fn general_step(&mut self) {
+        let g = self.input_term(&self.u0, &self.um, &self.u1);
+        let mut gq = [[0.0; L]; N];
+        for i in 0..N {
+            for l in 0..L {
+                gq[i][l] = g[i][l] + self.st.q[i][l];
+            }
+        }
+        self.kernel(&gq);
+        std::mem::swap(&mut self.u0, &mut self.u1);
+    }
+
+    /// Lane `l`'s state `X + x̃` into `x_out`.
+    #[inline(always)]
+    fn materialize(&mut self, l: usize) {
+        for i in 0..N {
+            self.x_out[i] = self.st.xhi[i][l] + self.st.xlo[i][l];
+        }
+    }
+
+    /// `y = C x + D u` of lane `l` (state in `x_out`) into `y_out`.
+    #[inline(always)]
+    fn outputs(&mut self, l: usize, u: &[[f64; L]]) {
+        let m = self.m;
+        for (r, (y, row)) in self.y_out.iter_mut().zip(&self.c).enumerate() {
+            let mut acc = row[0][l] * self.x_out[0];
+            for j in 1..N {
+                acc += row[j][l] * self.x_out[j];
+            }
+            for (k, uk) in u.iter().enumerate() {
+                acc += self.d[r * m + k][l] * uk[l];
+            }
+            *y = acc;
+        }
+    }
+
+    /// One lane's state (lane 0 of a single run), materialised.
+    pub(crate) fn state_of(&mut self, l: usize) -> &[f64] {
+        self.materialize(l);
+        &self.x_out
+    }
+
+    /// One general step of lane 0 with the given samples (a single run stepped from outside).
+    pub(crate) fn advance_with(&mut self, u0: &[f64], um: &[f64], u1: &[f64]) {
+        for (dst, src) in [(&mut self.u0, u0), (&mut self.um, um), (&mut self.u1, u1)] {
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d = [*s; L];
+            }
+        }
+        self.general_step();
+    }
+
+    /// `C x + D u` of lane 0 at its current state, for the given input.
+    pub(crate) fn output_into(&mut self, u: &[f64], y: &mut [f64]) {
+        for (d, s) in self.um.iter_mut().zip(u) {
+            *d = [*s; L];
+        }
+        self.materialize(0);
+        let um = std::mem::take(&mut self.um);
+        self.outputs(0, &um);
+        self.um = um;
+        y.copy_from_slice(&self.y_out);
+    }
+}
+
+impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
+    const ABSORBING: bool = true;
+    const HOLDS: bool = true;
+
+    #[inline(always)]
+    fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
+        Self::sample(&self.sampler, &mut self.ubuf, input, t0, &mut self.u0);
+    }
+    #[inline(always)]
+    fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, tm: f64, t1: f64, _dt: f64) {
+        Self::sample(&self.sampler, &mut self.ubuf, input, tm, &mut self.um);
+        Self::sample(&self.sampler, &mut self.ubuf, input, t1, &mut self.u1);
+        self.general_step();
+    }
+    fn hold(&mut self) {
+        self.g = self.input_term(&self.u0, &self.u0, &self.u0);
+        for i in 0..N {
+            for l in 0..L {
+                self.st.gq[i][l] = self.g[i][l] + self.st.q[i][l];
+            }
+        }
+    }
+    #[inline(always)]
+    fn advance_held<I: Input + ?Sized>(&mut self, _: &I, _: f64, _: f64, _: f64, _: f64) {
+        let gq = self.st.gq;
+        self.kernel(&gq);
+    }
+    fn save(&mut self) {
+        self.saved = self.st;
+        self.saved_u0.copy_from_slice(&self.u0);
+    }
+    fn restore(&mut self) {
+        self.st = self.saved;
+        self.u0.copy_from_slice(&self.saved_u0);
+    }
+    fn first_non_finite(&self) -> Option<usize> {
+        self.first_non_finite_in(0)
+    }
+    fn lanes(&self) -> usize {
+        L
+    }
+    #[inline(always)]
+    fn first_non_finite_in(&self, l: usize) -> Option<usize> {
+        (0..N).find(|&i| !(self.st.xhi[i][l] + self.st.xlo[i][l]).is_finite())
+    }
+    fn drop_lane(&mut self, lane: usize) {
+        self.live[lane] = false;
+    }
+    #[inline(always)]
+    fn record<K: Sink>(&mut self, sink: &mut K, t: f64) {
+        let u0 = std::mem::take(&mut self.u0);
+        for l in 0..L {
+            if self.live[l] {
+                self.materialize(l);
+                self.outputs(l, &u0);
+                sink.record_lane(l, t, &self.x_out, &self.y_out);
+            }
+        }
+        self.u0 = u0;
+    }
+}
