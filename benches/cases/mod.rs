@@ -21,7 +21,7 @@ use dynsys::models::maglev::{Maglev, MaglevParams};
 use dynsys::models::pendulum::{Pendulum, PendulumParams};
 use dynsys::prelude::*;
 use dynsys::sim::LtiPropagator;
-use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
+use nalgebra::DMatrix;
 
 pub fn dc_motor() -> StateSpace {
     DcMotor::new(DcMotorParams {
@@ -107,15 +107,32 @@ pub fn maglev_equilibrium() -> ([f64; 3], f64) {
     (eq.state, eq.voltage)
 }
 
-/// The practical limit for the dc motor: precomputed propagator in `SMatrix<f64, 3, 3>`, step
-/// input sampled inline at t + dt/2 and t + dt, times, states and output stored.
-pub struct DcMotorHand {
-    m: SMatrix<f64, 3, 3>,
-    n0: SVector<f64, 3>,
-    n1: SVector<f64, 3>,
-    n2: SVector<f64, 3>,
-    c: Vector3<f64>,
-    steps: usize,
+/// Where a hand-written loop puts its samples (the same storage class as the dynsys run it is
+/// the limit of).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Store {
+    /// buffers made once and reused across runs, every `k`-th sample
+    Reused(usize),
+    /// fresh vectors each run (capacity reserved, filled by `push`: written once)
+    Fresh,
+    /// handed to a closure, nothing stored
+    Streamed,
+}
+
+/// The tightest hand-written loop for an LTI model of `N` states on stack arrays: the
+/// precomputed RK4 map `x+ = M x + g` (M and the input columns from [`LtiPropagator`]), with
+/// `M x + g` summed as a pairwise tree (the shortest chain of dependent additions), one input
+/// term `g = (N0 + N1 + N2) u` for a piecewise-constant input or three terms for a smooth one
+/// (sampled at t + dt/2 and t + dt, the end sample reused), `t_k = k dt`, and t, x and the
+/// output `y = c x` stored. No finiteness check inside the loop (one at the end).
+pub struct StackHand<const N: usize> {
+    /// M by columns
+    m: [[f64; N]; N],
+    n0: [f64; N],
+    n1: [f64; N],
+    n2: [f64; N],
+    c: [f64; N],
+    pub steps: usize,
     t_end: f64,
     dt: f64,
     tb: Vec<f64>,
@@ -123,107 +140,246 @@ pub struct DcMotorHand {
     yb: Vec<f64>,
 }
 
-impl DcMotorHand {
-    pub fn new(motor: &StateSpace, h: f64, steps: usize) -> DcMotorHand {
+/// `x+ = M x + g`: up to four partial sums of every fourth column, then pairs with `g` (the
+/// shortest chain of dependent additions for small N; vectorises over the rows).
+#[inline(always)]
+fn map<const N: usize>(m: &[[f64; N]; N], x: &[f64; N], g: &[f64; N]) -> [f64; N] {
+    let k = N.min(4);
+    let mut acc = [[0.0; N]; 4];
+    for c in 0..k {
+        for i in 0..N {
+            acc[c][i] = m[c][i] * x[c];
+        }
+    }
+    for j in k..N {
+        for i in 0..N {
+            acc[j % k][i] += m[j][i] * x[j];
+        }
+    }
+    std::array::from_fn(|i| {
+        let a = |c: usize| acc[c][i];
+        match k {
+            1 => a(0) + g[i],
+            2 => (a(0) + g[i]) + a(1),
+            3 => (a(0) + a(2)) + (a(1) + g[i]),
+            _ => ((a(0) + a(3)) + a(2)) + (a(1) + g[i]),
+        }
+    })
+}
+
+impl<const N: usize> StackHand<N> {
+    /// The loop for `model` (single input, single output, `N` states) with step `h` for
+    /// `steps` steps.
+    pub fn new(model: &StateSpace, h: f64, steps: usize) -> StackHand<N> {
+        assert!(N <= 16 && model.n_states() == N);
         let t_end = steps as f64 * h;
         let dt = Rk4::new(h).unwrap().grid(0.0, t_end).unwrap().dt();
-        let p = LtiPropagator::new(motor, dt).unwrap();
-        let ns = steps + 1;
-        DcMotorHand {
-            m: SMatrix::from_fn(|i, j| p.m()[(i, j)]),
-            n0: SVector::from_fn(|i, _| p.n0()[(i, 0)]),
-            n1: SVector::from_fn(|i, _| p.n1()[(i, 0)]),
-            n2: SVector::from_fn(|i, _| p.n2()[(i, 0)]),
-            c: Vector3::from_fn(|i, _| motor.c()[(0, i)]),
+        let p = LtiPropagator::new(model, dt).unwrap();
+        StackHand {
+            m: std::array::from_fn(|j| std::array::from_fn(|i| p.m()[(i, j)])),
+            n0: std::array::from_fn(|i| p.n0()[(i, 0)]),
+            n1: std::array::from_fn(|i| p.n1()[(i, 0)]),
+            n2: std::array::from_fn(|i| p.n2()[(i, 0)]),
+            c: std::array::from_fn(|i| model.c()[(0, i)]),
             steps,
             t_end,
             dt,
-            tb: vec![0.0; ns],
-            xb: vec![0.0; 3 * ns],
-            yb: vec![0.0; ns],
+            tb: Vec::new(),
+            xb: Vec::new(),
+            yb: Vec::new(),
         }
     }
 
-    pub fn run(&mut self) {
-        let (steps, dt, t_end, ns) = (self.steps, self.dt, self.t_end, self.steps + 1);
-        let u = |t: f64| if t >= 0.0 { 1.0 } else { 0.0 };
-        let mut x = SVector::<f64, 3>::zeros();
+    /// The time of sample k (the last exactly t_end).
+    #[inline(always)]
+    fn time(&self, k: usize) -> f64 {
+        if k == self.steps {
+            self.t_end
+        } else {
+            k as f64 * self.dt
+        }
+    }
+
+    #[inline(always)]
+    fn output(&self, x: &[f64; N]) -> f64 {
+        let mut y = self.c[0] * x[0];
+        for i in 1..N {
+            y += self.c[i] * x[i];
+        }
+        y
+    }
+
+    /// A unit step from rest (held: one input term), samples to `store`; `f` sees streamed
+    /// samples.
+    pub fn run_step(&mut self, store: Store, mut f: impl FnMut(f64, &[f64], f64)) {
+        let g: [f64; N] = std::array::from_fn(|i| self.n0[i] + self.n1[i] + self.n2[i]);
+        self.run(store, &mut f, |_, x, m| map(m, x, &g));
+    }
+
+    /// From rest under the smooth input `u` (three input terms, two evaluations a step).
+    pub fn run_smooth(&mut self, store: Store, u: impl Fn(f64) -> f64) {
+        let (n0, n1, n2, dt) = (self.n0, self.n1, self.n2, self.dt);
         let mut u0 = u(0.0);
-        self.tb[0] = 0.0;
-        for i in 0..3 {
-            self.xb[i * ns] = x[i];
-        }
-        self.yb[0] = self.c.dot(&x);
-        for k in 0..steps {
+        self.run(store, &mut |_, _, _| {}, |k, x, m| {
             let t = k as f64 * dt;
-            let t1 = if k + 1 == steps {
-                t_end
-            } else {
-                (k + 1) as f64 * dt
-            };
-            let (um, u1) = (u(t + 0.5 * dt), u(t1));
-            x = self.m * x + self.n0 * u0 + self.n1 * um + self.n2 * u1;
-            assert!(x.iter().all(|v| v.is_finite()), "diverged");
+            let (um, u1) = (u(t + 0.5 * dt), u(t + dt));
+            let g = std::array::from_fn(|i| (n0[i] * u0 + n1[i] * um) + n2[i] * u1);
             u0 = u1;
-            self.tb[k + 1] = t1;
-            for i in 0..3 {
-                self.xb[i * ns + k + 1] = x[i];
+            map(m, x, &g)
+        });
+    }
+
+    #[inline(always)]
+    fn run(
+        &mut self,
+        store: Store,
+        f: &mut impl FnMut(f64, &[f64], f64),
+        mut step: impl FnMut(usize, &[f64; N], &[[f64; N]; N]) -> [f64; N],
+    ) {
+        let steps = self.steps;
+        let m = self.m;
+        let mut x = [0.0; N];
+        match store {
+            Store::Reused(every) => {
+                let ns = steps / every + 1 + usize::from(!steps.is_multiple_of(every));
+                self.tb.resize(ns, 0.0);
+                self.xb.resize(N * ns, 0.0);
+                self.yb.resize(ns, 0.0);
+                let (tb, xb, yb) = (&mut self.tb, &mut self.xb, &mut self.yb);
+                let c = self.c;
+                let out = |x: &[f64; N]| {
+                    let mut y = c[0] * x[0];
+                    for i in 1..N {
+                        y += c[i] * x[i];
+                    }
+                    y
+                };
+                tb[0] = 0.0;
+                yb[0] = out(&x);
+                let mut j = 1;
+                let mut countdown = every;
+                for k in 0..steps {
+                    x = step(k, &x, &m);
+                    countdown -= 1;
+                    if countdown == 0 || k + 1 == steps {
+                        countdown = every;
+                        tb[j] = if k + 1 == steps {
+                            self.t_end
+                        } else {
+                            (k + 1) as f64 * self.dt
+                        };
+                        for i in 0..N {
+                            xb[i * ns + j] = x[i];
+                        }
+                        yb[j] = out(&x);
+                        j += 1;
+                    }
+                }
+                black_box((tb, xb, yb));
             }
-            self.yb[k + 1] = self.c.dot(&x);
+            Store::Fresh => {
+                let ns = steps + 1;
+                let mut tb = Vec::with_capacity(ns);
+                let mut xb: [Vec<f64>; N] = std::array::from_fn(|_| Vec::with_capacity(ns));
+                let mut yb = Vec::with_capacity(ns);
+                tb.push(0.0);
+                for v in &mut xb {
+                    v.push(0.0);
+                }
+                yb.push(0.0);
+                for k in 0..steps {
+                    x = step(k, &x, &m);
+                    tb.push(self.time(k + 1));
+                    for (v, xi) in xb.iter_mut().zip(&x) {
+                        v.push(*xi);
+                    }
+                    yb.push(self.output(&x));
+                }
+                black_box((&tb, &xb, &yb));
+            }
+            Store::Streamed => {
+                f(0.0, &x, self.output(&x));
+                for k in 0..steps {
+                    x = step(k, &x, &m);
+                    f(self.time(k + 1), &x, self.output(&x));
+                }
+            }
         }
-        black_box((&self.tb, &self.xb, &self.yb));
+        assert!(x.iter().all(|v| v.is_finite()), "diverged");
     }
 }
 
-/// The practical limit for large models: one in-place `gemv` a step with the precomputed M;
-/// times, states and output stored.
-pub struct GemvHand {
-    m: DMatrix<f64>,
-    c: DVector<f64>,
+/// The tightest hand-written loop for a large LTI model: `x+ = M x + g` with `M` on the heap,
+/// the product four columns at a time (each row read and written once per four columns), one
+/// input term, t, x and y stored into reused buffers.
+pub struct HeapHand {
+    m: Vec<f64>,
+    g: Vec<f64>,
+    c: Vec<f64>,
+    n: usize,
     steps: usize,
     dt: f64,
-    x: DVector<f64>,
-    xn: DVector<f64>,
+    x: Vec<f64>,
+    xn: Vec<f64>,
     tb: Vec<f64>,
     xb: Vec<f64>,
     yb: Vec<f64>,
 }
 
-impl GemvHand {
-    pub fn new(model: &StateSpace, h: f64, steps: usize) -> GemvHand {
+impl HeapHand {
+    pub fn new(model: &StateSpace, h: f64, steps: usize) -> HeapHand {
         let n = model.n_states();
+        assert!(n.is_multiple_of(4), "four columns at a time");
         let dt = Rk4::new(h)
             .unwrap()
             .grid(0.0, steps as f64 * h)
             .unwrap()
             .dt();
         let p = LtiPropagator::new(model, dt).unwrap();
+        let g = (p.n0() + p.n1() + p.n2())
+            .column(0)
+            .iter()
+            .copied()
+            .collect();
         let ns = steps + 1;
-        GemvHand {
-            m: p.m().clone(),
-            c: DVector::from_iterator(n, model.c().iter().copied()),
+        HeapHand {
+            m: p.m().as_slice().to_vec(),
+            g,
+            c: model.c().iter().copied().collect(),
+            n,
             steps,
             dt,
-            x: DVector::zeros(n),
-            xn: DVector::zeros(n),
+            x: vec![0.0; n],
+            xn: vec![0.0; n],
             tb: vec![0.0; ns],
             xb: vec![0.0; n * ns],
             yb: vec![0.0; ns],
         }
     }
 
+    /// A unit step from `x0 = 0.1` everywhere.
     pub fn run(&mut self) {
-        let (n, ns) = (self.x.len(), self.steps + 1);
+        let (n, ns) = (self.n, self.steps + 1);
         self.x.fill(0.1);
         for k in 0..self.steps {
-            self.xn.gemv(1.0, &self.m, &self.x, 0.0);
+            let (x, xn) = (&self.x, &mut self.xn);
+            xn.copy_from_slice(&self.g);
+            for (cols, w) in self.m.chunks_exact(4 * n).zip(x.chunks_exact(4)) {
+                let (c0, rest) = cols.split_at(n);
+                let (c1, rest) = rest.split_at(n);
+                let (c2, c3) = rest.split_at(n);
+                for i in 0..n {
+                    xn[i] += (w[0] * c0[i] + w[1] * c1[i]) + (w[2] * c2[i] + w[3] * c3[i]);
+                }
+            }
             std::mem::swap(&mut self.x, &mut self.xn);
             for i in 0..n {
                 self.xb[i * ns + k + 1] = self.x[i];
             }
-            self.yb[k + 1] = self.c.dot(&self.x);
+            self.yb[k + 1] = self.c.iter().zip(&self.x).map(|(a, b)| a * b).sum();
             self.tb[k + 1] = (k + 1) as f64 * self.dt;
         }
+        assert!(self.x.iter().all(|v| v.is_finite()), "diverged");
         black_box((&self.tb, &self.xb, &self.yb));
     }
 }

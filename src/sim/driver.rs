@@ -63,10 +63,6 @@ pub(crate) trait Stepper {
     fn restore(&mut self) {}
     /// Index of the first state that is not finite, if any.
     fn first_non_finite(&self) -> Option<usize>;
-    /// Number of lanes (variants stepped together); 1 for a single run.
-    fn lanes(&self) -> usize {
-        1
-    }
     /// Index of the first state of lane `lane` that is not finite, if any.
     fn first_non_finite_in(&self, lane: usize) -> Option<usize> {
         let _ = lane;
@@ -79,6 +75,27 @@ pub(crate) trait Stepper {
     /// Computes the outputs at the current time (state and kept input sample) and hands
     /// `(t, x, y)` to `sink` (`sink.record_lane` for each live lane of a lane group).
     fn record<S: Sink>(&mut self, sink: &mut S, t: f64);
+    /// Steps `k..end` (held or not), recording on schedule when `rec` is given, checking
+    /// every step when `check` is given; returns `true` when the last live lane failed. The
+    /// default is the driver's loop ([`steps`]); a stepper may run the same loop on a copy of
+    /// its state in local variables (registers), which the compiler cannot do for the
+    /// stepper's own fields.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn run_steps<const HELD: bool, I: Input + ?Sized, S: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        range: (usize, usize),
+        rec: Option<(&mut Schedule, &mut S)>,
+        check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool
+    where
+        Self: Sized,
+    {
+        steps::<HELD, _, _, _>(self, input, grid, dt, range, rec, check)
+    }
 }
 
 /// Index of the first value that is not finite; branch-free over the slice in the common case
@@ -115,7 +132,7 @@ pub(crate) fn drive<K: Stepper, I: Input + ?Sized, S: Sink>(
 
 /// The times of step `j`: `(t, t + dt/2, t1)`.
 #[inline(always)]
-fn times(grid: &Grid, dt: f64, j: usize) -> (f64, f64, f64) {
+pub(crate) fn times(grid: &Grid, dt: f64, j: usize) -> (f64, f64, f64) {
     let t = grid.t0 + j as f64 * dt;
     let t1 = if j + 1 == grid.n_steps {
         grid.t_end
@@ -160,15 +177,17 @@ fn held_segment<I: Input + ?Sized>(input: &I, grid: &Grid, dt: f64, k: usize) ->
 
 /// The recording schedule of a run: the next sample index to record (multiples of `every`,
 /// and always the last step `n`).
-struct Schedule {
-    next: usize,
+pub(crate) struct Schedule {
+    /// the index of the next sample to record
+    pub next: usize,
     every: usize,
     n: usize,
 }
 
 impl Schedule {
+    /// Moves on after recording sample `next`.
     #[inline(always)]
-    fn advance(&mut self) {
+    pub(crate) fn advance(&mut self) {
         self.next = if self.next == self.n {
             usize::MAX
         } else {
@@ -181,7 +200,7 @@ impl Schedule {
 /// step when `check` (returns `true` when the last live lane failed).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn steps<const HELD: bool, K: Stepper, I: Input + ?Sized, S: Sink>(
+pub(crate) fn steps<const HELD: bool, K: Stepper, I: Input + ?Sized, S: Sink>(
     stepper: &mut K,
     input: &I,
     grid: &Grid,
@@ -289,8 +308,8 @@ pub(crate) fn drive_lanes<K: Stepper, I: Input + ?Sized, S: Sink>(
             let rec = (!strict).then_some((&mut schedule, &mut *sink));
             let check = (!K::ABSORBING).then_some((&mut *status, &mut live));
             let stop = match held {
-                Some(_) => steps::<true, _, _, _>(stepper, input, grid, dt, (k, end), rec, check),
-                None => steps::<false, _, _, _>(stepper, input, grid, dt, (k, end), rec, check),
+                Some(_) => stepper.run_steps::<true, _, _>(input, grid, dt, (k, end), rec, check),
+                None => stepper.run_steps::<false, _, _>(input, grid, dt, (k, end), rec, check),
             };
             if stop {
                 return;

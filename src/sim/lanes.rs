@@ -31,9 +31,11 @@
 
 use nalgebra::DMatrix;
 
-use super::driver::Stepper;
+use super::driver::{Schedule, Stepper, times};
+use super::grid::Grid;
 use super::input::Input;
 use super::plumbing::Sink;
+use crate::error::Result;
 
 /// Steps between two folds of the small part of the state into the large one (the small
 /// part then holds at most this many increments, so its rounding stays that many times
@@ -157,18 +159,18 @@ pub(crate) struct Lanes<const N: usize, const L: usize, S> {
     /// `D`, `[output r · m + input j][lane]`
     d: Vec<[f64; L]>,
     m: usize,
+    /// `g` of a held input, and its `D u`
+    g: [[f64; L]; N],
+    du: Vec<[f64; L]>,
     st: State<N, L>,
     saved: State<N, L>,
-    /// `g` of a held input
-    g: [[f64; L]; N],
     /// the input samples at the start, middle and end of a step, `[input j][lane]`
     u0: Vec<[f64; L]>,
     um: Vec<[f64; L]>,
     u1: Vec<[f64; L]>,
     saved_u0: Vec<[f64; L]>,
-    /// one lane's input samples (scratch)
+    /// one lane's input samples, state and outputs (scratch)
     ubuf: Vec<f64>,
-    /// one lane's state and outputs, as recorded (scratch)
     x_out: [f64; N],
     y_out: Vec<f64>,
     /// lanes still recorded (real lanes that did not fail)
@@ -185,7 +187,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         let (m, p) = (first.n0.ncols(), first.c.nrows());
         let lane = |l: usize| &parts[l.min(parts.len() - 1)];
         let mut st = State {
-            xhi: [[0.0; L]; N],
+            xhi: std::array::from_fn(|i| std::array::from_fn(|l| lane(l).x0[i])),
             xlo: [[0.0; L]; N],
             q: [[0.0; L]; N],
             gq: [[0.0; L]; N],
@@ -196,45 +198,37 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
             any_resting: false,
         };
         st.any_resting = st.resting.iter().any(|r| *r);
-        let mut pm = [[[0.0; L]; N]; N];
-        let cols = |which: usize, count: usize| -> Vec<[[f64; L]; N]> {
+        let pm: [[[f64; L]; N]; N] = std::array::from_fn(|j| {
+            std::array::from_fn(|i| std::array::from_fn(|l| lane(l).mi[(i, j)]))
+        });
+        let cols = |which: usize| -> Vec<[[f64; L]; N]> {
             let mat = |l: usize| match which {
                 0 => lane(l).n0,
                 1 => lane(l).n1,
                 _ => lane(l).n2,
             };
-            (0..count)
+            (0..m)
                 .map(|j| std::array::from_fn(|i| std::array::from_fn(|l| mat(l)[(i, j)])))
                 .collect()
         };
-        for l in 0..L {
-            let lp = lane(l);
-            for (j, col) in pm.iter_mut().enumerate() {
-                for (i, v) in col.iter_mut().enumerate() {
-                    v[l] = lp.mi[(i, j)];
-                }
-            }
-            for i in 0..N {
-                st.xhi[i][l] = lp.x0[i];
-            }
-        }
-        let c: Vec<[[f64; L]; N]> = (0..p)
-            .map(|r| std::array::from_fn(|j| std::array::from_fn(|l| lane(l).c[(r, j)])))
-            .collect();
-        let d: Vec<[f64; L]> = (0..p * m)
-            .map(|rj| std::array::from_fn(|l| lane(l).d[(rj / m, rj % m)]))
-            .collect();
-        let mut s = Lanes {
+        let g = [[0.0; L]; N];
+        fold(&pm, &g, &mut st, [true; L]);
+        Lanes {
             p: pm,
-            n0: cols(0, m),
-            n1: cols(1, m),
-            n2: cols(2, m),
-            c,
-            d,
+            n0: cols(0),
+            n1: cols(1),
+            n2: cols(2),
+            c: (0..p)
+                .map(|r| std::array::from_fn(|j| std::array::from_fn(|l| lane(l).c[(r, j)])))
+                .collect(),
+            d: (0..p * m)
+                .map(|rj| std::array::from_fn(|l| lane(l).d[(rj / m, rj % m)]))
+                .collect(),
             m,
+            g,
+            du: vec![[0.0; L]; p],
             st,
             saved: st,
-            g: [[0.0; L]; N],
             u0: vec![[0.0; L]; m],
             um: vec![[0.0; L]; m],
             u1: vec![[0.0; L]; m],
@@ -244,116 +238,10 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
             y_out: vec![0.0; p],
             live: std::array::from_fn(|l| l < parts.len()),
             sampler,
-        };
-        s.fold([true; L]);
-        s.saved = s.st;
-        s
-    }
-
-    /// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, and `g + q` for a held
-    /// input. (Inlined, as the steps' other bookkeeping: a call inside the stepping loop would
-    /// keep the state in memory instead of registers.)
-    #[inline(always)]
-    fn fold(&mut self, due: [bool; L]) {
-        let st = &mut self.st;
-        let mut q = [[0.0; L]; N];
-        for i in 0..N {
-            for l in 0..L {
-                if due[l] {
-                    (st.xhi[i][l], st.xlo[i][l]) = two_sum(st.xhi[i][l], st.xlo[i][l]);
-                }
-            }
-        }
-        for (col, xj) in self.p.iter().zip(&st.xhi) {
-            for (qi, pij) in q.iter_mut().zip(col) {
-                for l in 0..L {
-                    qi[l] += pij[l] * xj[l];
-                }
-            }
-        }
-        for i in 0..N {
-            for l in 0..L {
-                if due[l] {
-                    st.q[i][l] = q[i][l];
-                    st.gq[i][l] = self.g[i][l] + q[i][l];
-                }
-            }
         }
     }
 
-    /// After a step: lanes at rest that still are restart their fold count, the others stop
-    /// resting; the lanes whose count is up fold.
-    #[inline(always)]
-    fn after_step(&mut self) {
-        let st = &mut self.st;
-        st.steps += 1;
-        if st.any_resting {
-            for l in 0..L {
-                if st.resting[l] {
-                    if (0..N).all(|i| st.xlo[i][l] == 0.0) {
-                        st.fold_at[l] = st.steps + FOLD_EVERY;
-                    } else {
-                        st.resting[l] = false;
-                    }
-                }
-            }
-            st.any_resting = st.resting.iter().any(|r| *r);
-            st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
-        }
-        if st.steps == st.next_fold {
-            let due = std::array::from_fn(|l| st.fold_at[l] == st.steps);
-            for l in 0..L {
-                if due[l] {
-                    st.fold_at[l] += FOLD_EVERY;
-                }
-            }
-            st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
-            self.fold(due);
-        }
-    }
-
-    /// `x̃ ← P x̃ + (gq + x̃)`, then the bookkeeping of [`after_step`](Self::after_step).
-    #[inline(always)]
-    fn kernel(&mut self, gq: &[[f64; L]; N]) {
-        let x = &self.st.xlo;
-        let p = &self.p;
-        // up to four partial sums, of columns j ≡ c (mod K)
-        let k = if N < 4 { N } else { 4 };
-        let mut acc = [[[0.0; L]; N]; 4];
-        for c in 0..k {
-            for i in 0..N {
-                for l in 0..L {
-                    acc[c][i][l] = p[c][i][l] * x[c][l];
-                }
-            }
-        }
-        for j in k..N {
-            let c = j % k;
-            for i in 0..N {
-                for l in 0..L {
-                    acc[c][i][l] += p[j][i][l] * x[j][l];
-                }
-            }
-        }
-        let mut out = [[0.0; L]; N];
-        for i in 0..N {
-            for l in 0..L {
-                let leaf = gq[i][l] + x[i][l];
-                let a = |c: usize| acc[c][i][l];
-                // pairwise over the leaves (a0, …, a(k−1), leaf)
-                out[i][l] = match k {
-                    1 => a(0) + leaf,
-                    2 => (a(0) + leaf) + a(1),
-                    3 => (a(0) + a(2)) + (a(1) + leaf),
-                    _ => ((a(0) + a(3)) + a(2)) + (a(1) + leaf),
-                };
-            }
-        }
-        self.st.xlo = out;
-        self.after_step();
-    }
-
-    /// `g = Σ_j ((N0_j u0_j + N1_j um_j) + N2_j u1_j)` of the samples in `u0`, `um`, `u1`.
+    /// `g = Σ_j ((N0_j u0_j + N1_j um_j) + N2_j u1_j)` of the samples `u0`, `um`, `u1`.
     #[inline(always)]
     fn input_term(&self, u0: &[[f64; L]], um: &[[f64; L]], u1: &[[f64; L]]) -> [[f64; L]; N] {
         let mut g = [[0.0; L]; N];
@@ -367,6 +255,21 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
             }
         }
         g
+    }
+
+    /// `D u` of the samples `u` into `du`.
+    #[inline(always)]
+    fn feedthrough(d: &[[f64; L]], m: usize, u: &[[f64; L]], du: &mut [[f64; L]]) {
+        for (r, dr) in du.iter_mut().enumerate() {
+            for l in 0..L {
+                let mut acc = 0.0;
+                for (k, uk) in u.iter().enumerate() {
+                    let t = d[r * m + k][l] * uk[l];
+                    acc = if k == 0 { t } else { acc + t };
+                }
+                dr[l] = acc;
+            }
+        }
     }
 
     /// Samples every lane's input at `t` into `u` (`[input][lane]`).
@@ -386,70 +289,217 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         }
     }
 
-    /// A general step with the samples in `u0`, `um`, `u1`; then `u0 ← u1`.
+    /// A general step of `st` with the samples in `u0`, `um`, `u1` (then `u0 ← u1`).
     #[inline(always)]
-    fn general_step(&mut self) {
+    fn general_step(&mut self, st: &mut State<N, L>) {
         let g = self.input_term(&self.u0, &self.um, &self.u1);
         let mut gq = [[0.0; L]; N];
         for i in 0..N {
             for l in 0..L {
-                gq[i][l] = g[i][l] + self.st.q[i][l];
+                gq[i][l] = g[i][l] + st.q[i][l];
             }
         }
-        self.kernel(&gq);
+        kernel(&self.p, st, &gq);
+        after_step(&self.p, &self.g, st);
         std::mem::swap(&mut self.u0, &mut self.u1);
     }
 
-    /// Lane `l`'s state `X + x̃` into `x_out`.
+    /// A held step of `st`.
     #[inline(always)]
-    fn materialize(&mut self, l: usize) {
-        for i in 0..N {
-            self.x_out[i] = self.st.xhi[i][l] + self.st.xlo[i][l];
+    fn held_step(&self, st: &mut State<N, L>) {
+        let gq = st.gq;
+        kernel(&self.p, st, &gq);
+        after_step(&self.p, &self.g, st);
+    }
+
+    /// Hands the live lanes' samples of `st` (with `D u` in `du`) to `sink`.
+    #[inline(always)]
+    fn record_from<K: Sink>(&mut self, st: &State<N, L>, du: &[[f64; L]], sink: &mut K, t: f64) {
+        for l in 0..L {
+            if self.live[l] {
+                let x: [f64; N] = std::array::from_fn(|i| st.xhi[i][l] + st.xlo[i][l]);
+                let (c, y_out) = (&self.c, &mut self.y_out);
+                for r in 0..y_out.len().min(c.len()).min(du.len()) {
+                    let row = &c[r];
+                    let mut acc = row[0][l] * x[0];
+                    for j in 1..N {
+                        acc += row[j][l] * x[j];
+                    }
+                    y_out[r] = acc + du[r][l];
+                }
+                sink.record_lane(l, t, &x, y_out);
+            }
         }
     }
 
-    /// `y = C x + D u` of lane `l` (state in `x_out`) into `y_out`.
+    /// Records `st` with the kept sample `u0` (its `D u` computed now).
     #[inline(always)]
-    fn outputs(&mut self, l: usize, u: &[[f64; L]]) {
-        let m = self.m;
-        for (r, (y, row)) in self.y_out.iter_mut().zip(&self.c).enumerate() {
-            let mut acc = row[0][l] * self.x_out[0];
-            for j in 1..N {
-                acc += row[j][l] * self.x_out[j];
-            }
-            for (k, uk) in u.iter().enumerate() {
-                acc += self.d[r * m + k][l] * uk[l];
-            }
-            *y = acc;
+    fn record_general<K: Sink>(&mut self, st: &State<N, L>, sink: &mut K, t: f64) {
+        let mut du = std::mem::take(&mut self.du);
+        Self::feedthrough(&self.d, self.m, &self.u0, &mut du);
+        self.record_from(st, &du, sink, t);
+        self.du = du;
+    }
+
+    /// One lane's state, materialised into `out`.
+    fn state_into(&self, l: usize, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.st.xhi[i][l] + self.st.xlo[i][l];
         }
     }
 
-    /// One lane's state (lane 0 of a single run), materialised.
-    pub(crate) fn state_of(&mut self, l: usize) -> &[f64] {
-        self.materialize(l);
-        &self.x_out
-    }
-
-    /// One general step of lane 0 with the given samples (a single run stepped from outside).
+    /// One general step of every lane with the given samples (a single run stepped from
+    /// outside).
     pub(crate) fn advance_with(&mut self, u0: &[f64], um: &[f64], u1: &[f64]) {
         for (dst, src) in [(&mut self.u0, u0), (&mut self.um, um), (&mut self.u1, u1)] {
             for (d, s) in dst.iter_mut().zip(src) {
                 *d = [*s; L];
             }
         }
-        self.general_step();
+        let mut st = self.st;
+        self.general_step(&mut st);
+        self.st = st;
     }
 
     /// `C x + D u` of lane 0 at its current state, for the given input.
     pub(crate) fn output_into(&mut self, u: &[f64], y: &mut [f64]) {
-        for (d, s) in self.um.iter_mut().zip(u) {
+        let uu: Vec<[f64; L]> = Vec::new();
+        let mut um = std::mem::replace(&mut self.um, uu);
+        for (d, s) in um.iter_mut().zip(u) {
             *d = [*s; L];
         }
-        self.materialize(0);
-        let um = std::mem::take(&mut self.um);
-        self.outputs(0, &um);
+        let mut du = std::mem::take(&mut self.du);
+        Self::feedthrough(&self.d, self.m, &um, &mut du);
+        let mut x = [0.0; N];
+        self.state_into(0, &mut x);
+        for ((yr, row), dr) in y.iter_mut().zip(&self.c).zip(&du) {
+            let mut acc = row[0][0] * x[0];
+            for j in 1..N {
+                acc += row[j][0] * x[j];
+            }
+            *yr = acc + dr[0];
+        }
+        self.du = du;
         self.um = um;
-        y.copy_from_slice(&self.y_out);
+    }
+
+    /// Lane 0's state, materialised.
+    pub(crate) fn state_of_first(&mut self) -> &[f64] {
+        let mut x = [0.0; N];
+        self.state_into(0, &mut x);
+        self.x_out = x;
+        &self.x_out
+    }
+}
+
+/// `x̃ ← P x̃ + (gq + x̃)`: up to four partial sums of the columns `j ≡ c (mod 4)`, then pairs
+/// with the leaf `gq + x̃` (module docs).
+#[inline(always)]
+fn kernel<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    st: &mut State<N, L>,
+    gq: &[[f64; L]; N],
+) {
+    let x = &st.xlo;
+    let k = if N < 4 { N } else { 4 };
+    let mut acc = [[[0.0; L]; N]; 4];
+    for c in 0..k {
+        for i in 0..N {
+            for l in 0..L {
+                acc[c][i][l] = p[c][i][l] * x[c][l];
+            }
+        }
+    }
+    for j in k..N {
+        let c = j % k;
+        for i in 0..N {
+            for l in 0..L {
+                acc[c][i][l] += p[j][i][l] * x[j][l];
+            }
+        }
+    }
+    let mut out = [[0.0; L]; N];
+    for i in 0..N {
+        for l in 0..L {
+            let leaf = gq[i][l] + x[i][l];
+            let a = |c: usize| acc[c][i][l];
+            // pairwise over the leaves (a0, …, a(k−1), leaf)
+            out[i][l] = match k {
+                1 => a(0) + leaf,
+                2 => (a(0) + leaf) + a(1),
+                3 => (a(0) + a(2)) + (a(1) + leaf),
+                _ => ((a(0) + a(3)) + a(2)) + (a(1) + leaf),
+            };
+        }
+    }
+    st.xlo = out;
+}
+
+/// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, `g + q`.
+#[inline(always)]
+fn fold<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    g: &[[f64; L]; N],
+    st: &mut State<N, L>,
+    due: [bool; L],
+) {
+    for i in 0..N {
+        for l in 0..L {
+            if due[l] {
+                (st.xhi[i][l], st.xlo[i][l]) = two_sum(st.xhi[i][l], st.xlo[i][l]);
+            }
+        }
+    }
+    let mut q = [[0.0; L]; N];
+    for (col, xj) in p.iter().zip(&st.xhi) {
+        for (qi, pij) in q.iter_mut().zip(col) {
+            for l in 0..L {
+                qi[l] += pij[l] * xj[l];
+            }
+        }
+    }
+    for i in 0..N {
+        for l in 0..L {
+            if due[l] {
+                st.q[i][l] = q[i][l];
+                st.gq[i][l] = g[i][l] + q[i][l];
+            }
+        }
+    }
+}
+
+/// After a step: lanes at rest that still are restart their fold count, the others stop
+/// resting; the lanes whose count is up fold. (Inlined, as all of a step: a call inside the
+/// stepping loop would keep the state in memory instead of registers.)
+#[inline(always)]
+fn after_step<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    g: &[[f64; L]; N],
+    st: &mut State<N, L>,
+) {
+    st.steps += 1;
+    if st.any_resting {
+        for l in 0..L {
+            if st.resting[l] {
+                if (0..N).all(|i| st.xlo[i][l] == 0.0) {
+                    st.fold_at[l] = st.steps + FOLD_EVERY;
+                } else {
+                    st.resting[l] = false;
+                }
+            }
+        }
+        st.any_resting = st.resting.iter().any(|r| *r);
+        st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
+    }
+    if st.steps == st.next_fold {
+        let due = std::array::from_fn(|l| st.fold_at[l] == st.steps);
+        for l in 0..L {
+            if due[l] {
+                st.fold_at[l] += FOLD_EVERY;
+            }
+        }
+        st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
+        fold(p, g, st, due);
     }
 }
 
@@ -465,7 +515,9 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
     fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, tm: f64, t1: f64, _dt: f64) {
         Self::sample(&self.sampler, &mut self.ubuf, input, tm, &mut self.um);
         Self::sample(&self.sampler, &mut self.ubuf, input, t1, &mut self.u1);
-        self.general_step();
+        let mut st = self.st;
+        self.general_step(&mut st);
+        self.st = st;
     }
     fn hold(&mut self) {
         self.g = self.input_term(&self.u0, &self.u0, &self.u0);
@@ -474,11 +526,13 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
                 self.st.gq[i][l] = self.g[i][l] + self.st.q[i][l];
             }
         }
+        Self::feedthrough(&self.d, self.m, &self.u0, &mut self.du);
     }
     #[inline(always)]
     fn advance_held<I: Input + ?Sized>(&mut self, _: &I, _: f64, _: f64, _: f64, _: f64) {
-        let gq = self.st.gq;
-        self.kernel(&gq);
+        let mut st = self.st;
+        self.held_step(&mut st);
+        self.st = st;
     }
     fn save(&mut self) {
         self.saved = self.st;
@@ -491,26 +545,59 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
     fn first_non_finite(&self) -> Option<usize> {
         self.first_non_finite_in(0)
     }
-    fn lanes(&self) -> usize {
-        L
-    }
-    #[inline(always)]
     fn first_non_finite_in(&self, l: usize) -> Option<usize> {
         (0..N).find(|&i| !(self.st.xhi[i][l] + self.st.xlo[i][l]).is_finite())
     }
     fn drop_lane(&mut self, lane: usize) {
         self.live[lane] = false;
     }
-    #[inline(always)]
     fn record<K: Sink>(&mut self, sink: &mut K, t: f64) {
-        let u0 = std::mem::take(&mut self.u0);
-        for l in 0..L {
-            if self.live[l] {
-                self.materialize(l);
-                self.outputs(l, &u0);
-                sink.record_lane(l, t, &self.x_out, &self.y_out);
+        let st = self.st;
+        self.record_general(&st, sink, t);
+    }
+    #[inline(always)]
+    fn run_steps<const HELD: bool, I: Input + ?Sized, K: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        mut rec: Option<(&mut Schedule, &mut K)>,
+        _check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool {
+        // the driver's loop (`steps`), on a copy of the state in local variables; absorbing,
+        // so never checked inside
+        let mut st = self.st;
+        // D u of the held input (moved out of `self` for the loop; empty, unallocated, else)
+        let du = if HELD {
+            std::mem::take(&mut self.du)
+        } else {
+            Vec::new()
+        };
+        for j in k..end {
+            let (_, tm, t1) = times(grid, dt, j);
+            if HELD {
+                self.held_step(&mut st);
+            } else {
+                Self::sample(&self.sampler, &mut self.ubuf, input, tm, &mut self.um);
+                Self::sample(&self.sampler, &mut self.ubuf, input, t1, &mut self.u1);
+                self.general_step(&mut st);
+            }
+            if let Some((schedule, sink)) = rec.as_mut()
+                && j + 1 == schedule.next
+            {
+                if HELD {
+                    self.record_from(&st, &du, *sink, t1);
+                } else {
+                    self.record_general(&st, *sink, t1);
+                }
+                schedule.advance();
             }
         }
-        self.u0 = u0;
+        if HELD {
+            self.du = du;
+        }
+        self.st = st;
+        false
     }
 }

@@ -41,12 +41,12 @@
 
 use nalgebra::DMatrix;
 
-use super::driver::{Stepper, drive};
+use super::driver::{Stepper, drive, drive_lanes};
 use super::grid::Grid;
 use super::input::Input;
 use super::kernel::{Stages, increment, stages};
-use super::lanes::{Driven, FOLD_EVERY, LaneParts, Lanes, MAX_FIXED_N, Sampler, two_sum};
-use super::plumbing::Sink;
+use super::lanes::{Driven, FOLD_EVERY, LaneParts, Lanes, MAX_FIXED_N, PerLane, Sampler, two_sum};
+use super::plumbing::{LaneSinks, Sink, Start};
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
 
@@ -337,7 +337,6 @@ macro_rules! with_fixed_size {
         }
     };
 }
-pub(crate) use with_fixed_size;
 const _: () = assert!(MAX_FIXED_N == 16);
 
 /// Builds the stepper of `model` for step `h` from `x0` — the fixed-size one for 1–16 states —
@@ -381,9 +380,85 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
     with_stepper(model, h, x0, Drive { input, grid, sink })
 }
 
+/// Lanes a group of `n`-state models runs in: as many as fill the vector registers the build
+/// targets (8 f64 with AVX-512, else 4 — two SSE2 or one AVX register a row — for up to 4
+/// states, where a single run leaves the core mostly idle; 4 above, where one lane already has
+/// several independent sums). The numbers do not depend on it.
+pub(crate) const fn lanes_for(n: usize) -> usize {
+    if cfg!(target_feature = "avx512f") && n <= 4 {
+        8
+    } else {
+        4
+    }
+}
+
+/// The lane width of a group of `n`-state models (1: they run alone).
+pub(crate) fn group_width(n: usize) -> usize {
+    if (1..=MAX_FIXED_N).contains(&n) {
+        lanes_for(n)
+    } else {
+        1
+    }
+}
+
+/// Runs LTI variants (validated, one grid) into one sink each: variants of equal sizes with
+/// 1–16 states in lane groups of [`lanes_for`] (each lane the numbers of its single run), the
+/// others one by one.
+pub(crate) fn run_group<I: Input + ?Sized, K: Sink>(
+    models: &[&StateSpace],
+    starts: &[Start<'_, I>],
+    sinks: &mut [K],
+    status: &mut [Result<()>],
+) {
+    let dims = |m: &StateSpace| (m.n_states(), m.n_inputs(), m.n_outputs());
+    let mut i = 0;
+    while i < models.len() {
+        let (n, grid) = (models[i].n_states(), starts[i].grid);
+        let h = if grid.n_steps == 0 { 1.0 } else { grid.dt() };
+        let width = group_width(n);
+        let same = models[i..]
+            .iter()
+            .zip(&starts[i..])
+            .take(width)
+            .take_while(|(m, s)| dims(m) == dims(models[i]) && s.grid == grid)
+            .count();
+        if same < 2 {
+            let st = starts[i];
+            status[i] = run(models[i], st.input, st.x0, st.grid, &mut sinks[i]);
+            i += 1;
+            continue;
+        }
+        let j = i + same;
+        let props: Vec<LtiPropagator> = models[i..j]
+            .iter()
+            .map(|m| LtiPropagator::compute(m, h))
+            .collect();
+        let parts: Vec<LaneParts<'_>> = props
+            .iter()
+            .zip(&models[i..j])
+            .zip(&starts[i..j])
+            .map(|((p, m), s)| lane_parts(p, m, s.x0))
+            .collect();
+        let (group, sinks, status) = (&starts[i..j], &mut sinks[i..j], &mut status[i..j]);
+        let shared = group.iter().all(|s| std::ptr::eq(s.input, group[0].input));
+        with_fixed_size!(n,
+            N => {
+                const L: usize = lanes_for(N);
+                let inputs = PerLane::<I, L> {
+                    inputs: std::array::from_fn(|l| group[l.min(same - 1)].input),
+                    shared,
+                };
+                let mut stepper = Lanes::<N, L, _>::new(&parts, inputs);
+                drive_lanes(&mut stepper, &inputs, &grid, &mut LaneSinks(sinks), status);
+            },
+            _ => unreachable!("lane groups have 1 to {MAX_FIXED_N} states"));
+        i = j;
+    }
+}
+
 impl<const N: usize, S: Sampler> LtiStepper for Lanes<N, 1, S> {
     fn state(&mut self) -> &[f64] {
-        self.state_of(0)
+        self.state_of_first()
     }
     fn advance_with(&mut self, u0: &[f64], um: &[f64], u1: &[f64]) {
         Lanes::advance_with(self, u0, um, u1)

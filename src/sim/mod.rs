@@ -68,7 +68,7 @@ pub mod step_info;
 mod system;
 
 #[cfg(feature = "rayon")]
-pub use batch::{BatchDestination, ReuseEach, Summary};
+pub use batch::{BatchDestination, BatchInputs, BatchStates, Each, ReuseEach, StreamEach, Summary};
 pub use grid::Grid;
 pub use input::{
     Constant, FnInputs, Hold, Input, Inputs, OnInput, Pulse, Ramp, Sampled, Sine, StepInput, Zero,

@@ -73,6 +73,7 @@ impl Dims {
 
 /// A validated run: the input, the initial state (of the system's length, finite) and the
 /// grid.
+#[derive(Debug)]
 pub struct Start<'a, I: ?Sized> {
     /// The input signal (as many values as the system has inputs).
     pub input: &'a I,
@@ -82,10 +83,55 @@ pub struct Start<'a, I: ?Sized> {
     pub grid: &'a Grid,
 }
 
+impl<I: ?Sized> Clone for Start<'_, I> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<I: ?Sized> Copy for Start<'_, I> {}
+
 /// The sealed part of [`Simulate`](super::system::Simulate): sizes, and a run with RK4.
 pub trait RunRk4 {
     /// The system's sizes.
     fn dims(&self) -> Dims;
     /// Runs with RK4 from `start` into `sink`.
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()>;
+    /// How many variants of this system's kind run together (lanes of an LTI model, 1 else).
+    fn group_width(&self) -> usize {
+        1
+    }
+    /// Runs the variants `systems[i]` from `starts[i]` (validated, on one grid) into
+    /// `sinks[i]`, `status[i]` their results: one after the other by default; LTI models of
+    /// equal size in lanes (`sim/lanes.rs`), with the numbers of their single runs.
+    fn run_rk4_group<I: Input + ?Sized, K: Sink>(
+        systems: &[&Self],
+        starts: &[Start<'_, I>],
+        sinks: &mut [K],
+        status: &mut [Result<()>],
+    ) {
+        for (((s, start), sink), st) in systems.iter().zip(starts).zip(sinks).zip(status) {
+            *st = s.run_rk4(*start, sink);
+        }
+    }
+}
+
+/// The sinks of a lane group, one a lane: lane `l`'s samples go to `sinks[l]`.
+pub struct LaneSinks<'a, K>(pub &'a mut [K]);
+
+impl<K: Sink> Sink for LaneSinks<'_, K> {
+    fn every(&self) -> usize {
+        self.0.first().map_or(1, |k| k.every())
+    }
+    fn strict(&self) -> bool {
+        self.0.iter().any(|k| k.strict())
+    }
+    fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
+        self.record_lane(0, t, x, y)
+    }
+    #[inline(always)]
+    fn record_lane(&mut self, lane: usize, t: f64, x: &[f64], y: &[f64]) {
+        if let Some(k) = self.0.get_mut(lane) {
+            k.record(t, x, y);
+        }
+    }
 }

@@ -78,7 +78,22 @@ impl Sink for Recorder<'_> {
     }
 }
 
-impl Recorder<'_> {
+impl<'a> Recorder<'a> {
+    /// A recorder on the spare capacity of `r`'s vectors, which `record_many` has cleared and
+    /// reserved for the sizes.
+    fn on(r: &'a mut Response, (n, p, ns, every): Sizes) -> Recorder<'a> {
+        Recorder {
+            t: &mut r.t.spare_capacity_mut()[..ns],
+            x: &mut r.x.spare_capacity_mut()[..n * ns],
+            y: &mut r.y.spare_capacity_mut()[..p * ns],
+            n,
+            p,
+            ns,
+            j: 0,
+            every,
+        }
+    }
+
     /// Writes NaN into the samples `j..ns` a run did not record (it failed).
     fn fill_rest(&mut self) {
         let ns = self.ns;
@@ -95,47 +110,84 @@ impl Recorder<'_> {
     }
 }
 
+/// States, outputs, samples and decimation of what a run records.
+pub(crate) type Sizes = (usize, usize, usize, usize);
+
 impl Response {
     /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations,
     /// never filling what is about to be written) and runs `fill` with a recorder writing
     /// into it. Samples a failed run did not record are NaN.
-    #[allow(unsafe_code)]
     pub(crate) fn record_with<R>(
         &mut self,
-        (n, p, ns, every): (usize, usize, usize, usize),
+        sizes: Sizes,
         fill: impl FnOnce(&mut Recorder<'_>) -> R,
     ) -> R {
-        let (nx, ny) = (n * ns, p * ns);
-        for (v, len) in [(&mut self.t, ns), (&mut self.x, nx), (&mut self.y, ny)] {
-            v.clear();
-            v.reserve_exact(len);
+        Response::record_many(
+            std::slice::from_mut(self),
+            |_| sizes,
+            |recs| fill(&mut recs[0]),
+        )
+    }
+
+    /// [`record_with`](Self::record_with) for several responses at once (`sizes(i)` those
+    /// of `responses[i]`, `recs[i]` writing into it).
+    #[allow(unsafe_code)]
+    pub(crate) fn record_many<R>(
+        responses: &mut [Response],
+        sizes: impl Fn(usize) -> Sizes,
+        fill: impl FnOnce(&mut [Recorder<'_>]) -> R,
+    ) -> R {
+        for (i, r) in responses.iter_mut().enumerate() {
+            let (n, p, ns, _) = sizes(i);
+            let (nx, ny) = (n * ns, p * ns);
+            for (v, len) in [(&mut r.t, ns), (&mut r.x, nx), (&mut r.y, ny)] {
+                v.clear();
+                v.reserve_exact(len);
+            }
+            // empty until filled (if `fill` panics, an empty response is left)
+            (r.n_states, r.n_outputs, r.n_samples) = (n, p, 0);
         }
-        let mut rec = Recorder {
-            t: &mut self.t.spare_capacity_mut()[..ns],
-            x: &mut self.x.spare_capacity_mut()[..nx],
-            y: &mut self.y.spare_capacity_mut()[..ny],
-            n,
-            p,
-            ns,
-            j: 0,
-            every,
+        // each recorder's (n, p, ns): the lengths its slices were cut to
+        let mut one_dims = [(0, 0, 0)];
+        let mut many_dims = Vec::new();
+        let out = if let [one] = responses {
+            let mut recs = [Recorder::on(one, sizes(0))];
+            let out = fill(&mut recs);
+            recs[0].fill_rest();
+            one_dims[0] = (recs[0].n, recs[0].p, recs[0].ns);
+            out
+        } else {
+            let mut recs: Vec<Recorder<'_>> = (responses.iter_mut().enumerate())
+                .map(|(i, r)| Recorder::on(r, sizes(i)))
+                .collect();
+            let out = fill(&mut recs);
+            for rec in &mut recs {
+                rec.fill_rest();
+            }
+            many_dims = recs.iter().map(|r| (r.n, r.p, r.ns)).collect();
+            out
         };
-        let out = fill(&mut rec);
-        rec.fill_rest();
-        // SAFETY: each vector has capacity for its length (reserved above, on an empty
-        // vector) and every element below its length is initialised: by the recorder's
-        // invariant samples 0..j are written in full, and `fill_rest` wrote samples j..ns, so
-        // every `t[k]` (k < ns), `x[i·ns + k]` (i < n) and `y[i·ns + k]` (i < p) — that is
-        // every index below ns, n·ns and p·ns — holds a value. `rec` (the only borrow of the
-        // spare capacity) is dead here.
-        unsafe {
-            self.t.set_len(ns);
-            self.x.set_len(nx);
-            self.y.set_len(ny);
+        let dims: &[(usize, usize, usize)] = if responses.len() == 1 {
+            &one_dims
+        } else {
+            &many_dims
+        };
+        for (r, &(n, p, ns)) in responses.iter_mut().zip(dims) {
+            // SAFETY: the recorder made on this response by `Recorder::on` cut its slices
+            // `t`, `x`, `y` to the first ns, n·ns, p·ns elements of the vectors' spare
+            // capacity (the vectors were cleared, so those are elements 0..ns, 0..n·ns,
+            // 0..p·ns, all within capacity: slicing checked it), and every element of them
+            // is initialised: samples 0..j were written in full (the recorder's invariant) and
+            // `fill_rest` wrote samples j..ns, that is every `t[k]` (k < ns), `x[i·ns + k]`
+            // (i < n) and `y[i·ns + k]` (i < p). The recorders (the only borrows of the spare
+            // capacity) are dead here.
+            unsafe {
+                r.t.set_len(ns);
+                r.x.set_len(n * ns);
+                r.y.set_len(p * ns);
+            }
+            (r.n_states, r.n_outputs, r.n_samples) = (n, p, ns);
         }
-        self.n_states = n;
-        self.n_outputs = p;
-        self.n_samples = ns;
         out
     }
 

@@ -25,6 +25,17 @@ impl RunRk4 for StateSpace {
     fn run_rk4<I: Input + ?Sized, K: Sink>(&self, start: Start<'_, I>, sink: &mut K) -> Result<()> {
         lti::run(self, start.input, start.x0, start.grid, sink)
     }
+    fn group_width(&self) -> usize {
+        lti::group_width(self.n_states())
+    }
+    fn run_rk4_group<I: Input + ?Sized, K: Sink>(
+        systems: &[&Self],
+        starts: &[Start<'_, I>],
+        sinks: &mut [K],
+        status: &mut [Result<()>],
+    ) {
+        lti::run_group(systems, starts, sinks, status)
+    }
 }
 
 impl<D: Dynamics + ?Sized> RunRk4 for D {

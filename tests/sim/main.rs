@@ -17,5 +17,6 @@ mod alloc;
 mod batch;
 mod core;
 mod inputs;
+mod lanes;
 mod reference;
 mod rounding;
