@@ -190,6 +190,27 @@ impl<const N: usize> StackHand<N> {
         }
     }
 
+    /// The loop of the exact zero-order hold of a model of `N` states: `x+ = Φ x + Γ u` with
+    /// `Φ`, `Γ` of the sampled model `sampled` (`c2d(h, C2d::Zoh)`), for `steps` steps of `h`
+    /// ([`run_step`](Self::run_step) then takes the one input term `Γ u`).
+    #[allow(dead_code)] // bench_report only
+    pub fn zoh(sampled: &StateSpace, h: f64, steps: usize) -> StackHand<N> {
+        assert!(N <= 16 && sampled.n_states() == N);
+        StackHand {
+            m: std::array::from_fn(|j| std::array::from_fn(|i| sampled.a()[(i, j)])),
+            n0: std::array::from_fn(|i| sampled.b()[(i, 0)]),
+            n1: [0.0; N],
+            n2: [0.0; N],
+            c: std::array::from_fn(|i| sampled.c()[(0, i)]),
+            steps,
+            t_end: steps as f64 * h,
+            dt: h,
+            tb: Vec::new(),
+            xb: Vec::new(),
+            yb: Vec::new(),
+        }
+    }
+
     /// The time of sample k (the last exactly t_end).
     #[inline(always)]
     fn time(&self, k: usize) -> f64 {

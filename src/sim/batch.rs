@@ -29,7 +29,7 @@ use rayon::prelude::*;
 use super::grid::Grid;
 use super::plumbing::{Sink, Start};
 use super::record::{NewResponse, Record};
-use super::rk4::check_dims;
+use super::simulator::check_dims;
 use super::{Input, Response, Rk4, Simulate};
 use crate::error::{Error, Result};
 use sealed::Batch;
@@ -182,8 +182,10 @@ pub(crate) mod sealed {
         pub(crate) systems: &'a [S],
         pub(crate) inputs: V,
         pub(crate) x0: X,
-        /// the grid, or why there is none
+        /// the grid of the continuous variants, or why there is none
         pub(crate) grid: Result<Grid>,
+        /// the end time (discrete variants run on their own samples up to it)
+        pub(crate) t_end: f64,
         pub(crate) every: usize,
     }
 
@@ -211,6 +213,15 @@ pub(crate) mod sealed {
             Ok(Start { input, x0, grid })
         }
 
+        /// The grid of variant `i`: the batch's, or a discrete model's own samples.
+        fn grid_of(&self, i: usize) -> Result<Grid> {
+            let grid = self.grid.clone()?;
+            match self.systems[i].sample_time() {
+                Some(ts) => Grid::sampled(ts, 0.0, self.t_end),
+                None => Ok(grid),
+            }
+        }
+
         /// The number of variants a task runs: the lane width of the first system (so a
         /// task's responses stay few and in cache), at least 1.
         pub(crate) fn chunk(&self) -> usize {
@@ -221,13 +232,16 @@ pub(crate) mod sealed {
         /// system has them), one result each.
         pub(crate) fn run_chunk<K: Sink>(&self, first: usize, sinks: &mut [K]) -> Vec<Result<()>> {
             let len = sinks.len();
-            let grid = match &self.grid {
-                Ok(g) => g,
-                Err(e) => return vec![Err(e.clone()); len],
-            };
+            let grids: Vec<Result<Grid>> = (first..first + len).map(|i| self.grid_of(i)).collect();
             let mut status: Vec<Result<()>> = Vec::with_capacity(len);
-            let starts: Vec<Result<Start<'_, V::Signal>>> =
-                (first..first + len).map(|i| self.start(i, grid)).collect();
+            let starts: Vec<Result<Start<'_, V::Signal>>> = grids
+                .iter()
+                .enumerate()
+                .map(|(k, g)| match g {
+                    Ok(g) => self.start(first + k, g),
+                    Err(e) => Err(e.clone()),
+                })
+                .collect();
             // the valid variants, in runs of consecutive ones
             let mut k = 0;
             while k < len {
@@ -253,7 +267,7 @@ pub(crate) mod sealed {
         /// What variant `i` records: `(n, p, samples, every)`.
         pub(crate) fn sizes(&self, i: usize) -> (usize, usize, usize, usize) {
             let d = self.systems[i].dims();
-            let ns = self.grid.as_ref().map_or(1, |g| g.n_recorded(self.every));
+            let ns = self.grid_of(i).map_or(1, |g| g.n_recorded(self.every));
             (d.n, d.p, ns, self.every)
         }
     }
@@ -465,6 +479,7 @@ impl Rk4 {
             inputs,
             x0,
             grid,
+            t_end,
             every: record.every.max(1),
         };
         record.dest.run_all(batch)
