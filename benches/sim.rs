@@ -29,8 +29,14 @@ fn dc_motor(c: &mut Criterion) {
         let mut hand = StackHand::<3>::new(&motor, h, steps);
         g.bench_with_input(BenchmarkId::new("run_reuse", steps), &steps, |b, _| {
             b.iter(|| {
-                sim.run(&motor, &step, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
-                    .unwrap();
+                sim.run(
+                    &motor,
+                    &step,
+                    &[0.0; 3],
+                    t_end,
+                    Record::all().reuse(&mut resp),
+                )
+                .unwrap();
                 black_box(&resp);
             })
         });
@@ -45,13 +51,23 @@ fn dc_motor(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("hand_fresh", steps), &steps, |b, _| {
             b.iter(|| hand.run_step(Store::Fresh, |_, _, _| {}))
         });
-        g.bench_with_input(BenchmarkId::new("every_100_reuse", steps), &steps, |b, _| {
-            b.iter(|| {
-                sim.run(&motor, &step, &[0.0; 3], t_end, Record::every(100).reuse(&mut resp))
+        g.bench_with_input(
+            BenchmarkId::new("every_100_reuse", steps),
+            &steps,
+            |b, _| {
+                b.iter(|| {
+                    sim.run(
+                        &motor,
+                        &step,
+                        &[0.0; 3],
+                        t_end,
+                        Record::every(100).reuse(&mut resp),
+                    )
                     .unwrap();
-                black_box(&resp);
-            })
-        });
+                    black_box(&resp);
+                })
+            },
+        );
         g.bench_with_input(BenchmarkId::new("hand_every_100", steps), &steps, |b, _| {
             b.iter(|| hand.run_step(Store::Reused(100), |_, _, _| {}))
         });
@@ -73,8 +89,14 @@ fn dc_motor(c: &mut Criterion) {
         });
         g.bench_with_input(BenchmarkId::new("sine_reuse", steps), &steps, |b, _| {
             b.iter(|| {
-                sim.run(&motor, &sine, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
-                    .unwrap();
+                sim.run(
+                    &motor,
+                    &sine,
+                    &[0.0; 3],
+                    t_end,
+                    Record::all().reuse(&mut resp),
+                )
+                .unwrap();
                 black_box(&resp);
             })
         });
@@ -117,8 +139,14 @@ fn large(c: &mut Criterion) {
     let mut resp = Response::default();
     g.bench_with_input(BenchmarkId::new("run_reuse", 64), &64, |b, _| {
         b.iter(|| {
-            sim.run(&model, &StepInput::unit(), &x0, t_end, Record::all().reuse(&mut resp))
-                .unwrap();
+            sim.run(
+                &model,
+                &StepInput::unit(),
+                &x0,
+                t_end,
+                Record::all().reuse(&mut resp),
+            )
+            .unwrap();
             black_box(&resp);
         })
     });
@@ -293,7 +321,10 @@ fn batch(c: &mut Criterion) {
     let t_end = steps as f64 * h;
     let u = StepInput::unit();
     g.throughput(Throughput::Elements((variants * steps) as u64));
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     g.bench_function("lanes_1_thread", |b| {
         b.iter(|| {
             pool.install(|| {
@@ -310,7 +341,10 @@ fn batch(c: &mut Criterion) {
     g.bench_function("single_runs", |b| {
         b.iter(|| {
             for m in &models {
-                black_box(sim.run(m, &u, &[0.0; 16], t_end, Record::every(steps)).unwrap());
+                black_box(
+                    sim.run(m, &u, &[0.0; 16], t_end, Record::every(steps))
+                        .unwrap(),
+                );
             }
         })
     });

@@ -362,10 +362,13 @@ fn holds(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
         foh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(r))
             .expect("run")
     });
-    one("discrete recursion (c2d zoh model) vs the same loop", &mut |r| {
-        rk4.run(&sampled, &u, &[0.0; 3], t_end, Record::all().reuse(r))
-            .expect("run")
-    });
+    one(
+        "discrete recursion (c2d zoh model) vs the same loop",
+        &mut |r| {
+            rk4.run(&sampled, &u, &[0.0; 3], t_end, Record::all().reuse(r))
+                .expect("run")
+        },
+    );
     Ok(())
 }
 

@@ -19,10 +19,11 @@
 //!
 //! **Finiteness.** A state that stops being finite ends the run with [`Error::Diverged`] at
 //! the first step whose state is not finite. Steppers whose non-finite states stay non-finite
-//! ([`Stepper::ABSORBING`], the LTI steppers: every new state component adds the old one)
-//! are checked every [`CHECK_EVERY`] steps, before every sample a strict sink receives, and
-//! at the end; on failure the block is replayed exactly from a saved state, step by step, to
-//! the first non-finite step. Other steppers are checked after every step.
+//! ([`Stepper::ABSORBING`], the LTI steppers and the recursions of the holds) are checked
+//! every [`CHECK_EVERY`] steps and at the end; on failure the block is replayed exactly from
+//! a saved state, step by step, to the first non-finite step. Other steppers, and every run
+//! into a strict sink (a closure, which must not see a state past the divergence), are
+//! checked after every step, inside the stepping loop, before the step's sample.
 
 use super::grid::Grid;
 use super::input::Input;
@@ -63,6 +64,12 @@ pub(crate) trait Stepper {
     fn restore(&mut self) {}
     /// Index of the first state that is not finite, if any.
     fn first_non_finite(&self) -> Option<usize>;
+    /// Whether a state of any lane is not finite (the quick test before
+    /// [`first_non_finite_in`](Self::first_non_finite_in) for each lane).
+    #[inline(always)]
+    fn any_non_finite(&self) -> bool {
+        self.first_non_finite().is_some()
+    }
     /// Index of the first state of lane `lane` that is not finite, if any.
     fn first_non_finite_in(&self, lane: usize) -> Option<usize> {
         let _ = lane;
@@ -218,6 +225,7 @@ pub(crate) fn steps<const HELD: bool, K: Stepper, I: Input + ?Sized, S: Sink>(
             stepper.advance(input, t, tm, t1, dt);
         }
         if let Some((status, live)) = check.as_mut()
+            && stepper.any_non_finite()
             && fail_now(stepper, grid, status, live, j)
             && **live == 0
         {
@@ -234,7 +242,8 @@ pub(crate) fn steps<const HELD: bool, K: Stepper, I: Input + ?Sized, S: Sink>(
 }
 
 /// Fails the live lanes whose state is not finite after step `j`; returns whether any was.
-fn fail_now<K: Stepper>(
+#[cold]
+pub(crate) fn fail_now<K: Stepper>(
     stepper: &mut K,
     grid: &Grid,
     status: &mut [Result<()>],
@@ -296,17 +305,17 @@ pub(crate) fn drive_lanes<K: Stepper, I: Input + ?Sized, S: Sink>(
             }
             None => n.min(k + CHECK_EVERY),
         };
+        // a strict sink sees no sample past the divergence: every step checked in the loop
+        // (before its sample), as for a stepper that is not absorbing
+        let per_step = !K::ABSORBING || strict;
         while k < seg_end && live > 0 {
-            let mut end = seg_end.min(k + CHECK_EVERY);
-            if strict {
-                end = end.min(schedule.next);
-            }
-            let replay = K::ABSORBING && end - k > 1;
+            let end = seg_end.min(k + CHECK_EVERY);
+            let replay = !per_step && end - k > 1;
             if replay {
                 stepper.save();
             }
-            let rec = (!strict).then_some((&mut schedule, &mut *sink));
-            let check = (!K::ABSORBING).then_some((&mut *status, &mut live));
+            let rec = Some((&mut schedule, &mut *sink));
+            let check = per_step.then_some((&mut *status, &mut live));
             let stop = match held {
                 Some(_) => stepper.run_steps::<true, _, _>(input, grid, dt, (k, end), rec, check),
                 None => stepper.run_steps::<false, _, _>(input, grid, dt, (k, end), rec, check),
@@ -314,7 +323,7 @@ pub(crate) fn drive_lanes<K: Stepper, I: Input + ?Sized, S: Sink>(
             if stop {
                 return;
             }
-            if K::ABSORBING
+            if !per_step
                 && (0..status.len())
                     .any(|l| status[l].is_ok() && stepper.first_non_finite_in(l).is_some())
             {
@@ -338,11 +347,6 @@ pub(crate) fn drive_lanes<K: Stepper, I: Input + ?Sized, S: Sink>(
                 if live == 0 {
                     return;
                 }
-            }
-            if strict && end == schedule.next {
-                let (_, _, t1) = times(grid, dt, end - 1);
-                stepper.record(sink, t1);
-                schedule.advance();
             }
             k = end;
         }

@@ -31,7 +31,7 @@
 
 use nalgebra::DMatrix;
 
-use super::driver::{Schedule, Stepper, times};
+use super::driver::{Schedule, Stepper, fail_now, times};
 use super::grid::Grid;
 use super::input::Input;
 use super::plumbing::Sink;
@@ -243,16 +243,14 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
 
     /// `g = Σ_j ((N0_j u0_j + N1_j um_j) + N2_j u1_j)` of the samples `u0`, `um`, `u1`.
     #[inline(always)]
-    fn input_term(&self, u0: &[[f64; L]], um: &[[f64; L]], u1: &[[f64; L]]) -> [[f64; L]; N] {
+    fn input_term(&self, u0: &[[f64; L]], um: &[[f64; L]], u1: &[[f64; L]]) -> Cols<N, L> {
         let mut g = [[0.0; L]; N];
         for j in 0..self.m {
-            let (a, b, c) = (&self.n0[j], &self.n1[j], &self.n2[j]);
-            for i in 0..N {
-                for l in 0..L {
-                    let t = (a[i][l] * u0[j][l] + b[i][l] * um[j][l]) + c[i][l] * u1[j][l];
-                    g[i][l] = if j == 0 { t } else { g[i][l] + t };
-                }
-            }
+            let t = add(
+                &add(&scale(&self.n0[j], &u0[j]), &scale(&self.n1[j], &um[j])),
+                &scale(&self.n2[j], &u1[j]),
+            );
+            g = if j == 0 { t } else { add(&g, &t) };
         }
         g
     }
@@ -292,14 +290,8 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
     /// A general step of `st` with the samples in `u0`, `um`, `u1` (then `u0 ← u1`).
     #[inline(always)]
     fn general_step(&mut self, st: &mut State<N, L>) {
-        let g = self.input_term(&self.u0, &self.um, &self.u1);
-        let mut gq = [[0.0; L]; N];
-        for i in 0..N {
-            for l in 0..L {
-                gq[i][l] = g[i][l] + st.q[i][l];
-            }
-        }
-        kernel(&self.p, st, &gq);
+        let gq = add(&self.input_term(&self.u0, &self.um, &self.u1), &st.q);
+        st.xlo = kernel(&self.p, &st.xlo, &gq);
         after_step(&self.p, &self.g, st);
         std::mem::swap(&mut self.u0, &mut self.u1);
     }
@@ -307,8 +299,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
     /// A held step of `st`.
     #[inline(always)]
     fn held_step(&self, st: &mut State<N, L>) {
-        let gq = st.gq;
-        kernel(&self.p, st, &gq);
+        st.xlo = kernel(&self.p, &st.xlo, &st.gq);
         after_step(&self.p, &self.g, st);
     }
 
@@ -392,47 +383,69 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
     }
 }
 
-/// `x̃ ← P x̃ + (gq + x̃)`: up to four partial sums of the columns `j ≡ c (mod 4)`, then pairs
-/// with the leaf `gq + x̃` (module docs).
+/// `N` rows of `L` lanes: a column of a matrix, or a vector, across the lanes.
+type Cols<const N: usize, const L: usize> = [[f64; L]; N];
+
+/// `a + b`, elementwise (over rows and lanes alike: one dimension for the vectoriser).
+#[inline(always)]
+fn add<const N: usize, const L: usize>(a: &Cols<N, L>, b: &Cols<N, L>) -> Cols<N, L> {
+    std::array::from_fn(|i| std::array::from_fn(|l| a[i][l] + b[i][l]))
+}
+
+/// `col · x`: the column `col` of every lane times that lane's scalar `x`.
+#[inline(always)]
+fn scale<const N: usize, const L: usize>(col: &Cols<N, L>, x: &[f64; L]) -> Cols<N, L> {
+    std::array::from_fn(|i| std::array::from_fn(|l| col[i][l] * x[l]))
+}
+
+/// `P x̃ + (gq + x̃)`, the new small part: up to four partial sums of the columns
+/// `j ≡ c (mod 4)` (each in increasing `j`), then pairs with the leaf `gq + x̃` (module docs).
+/// Whole columns at a time, so the same operations vectorise over the rows of one lane and
+/// over the lanes of a group.
 #[inline(always)]
 fn kernel<const N: usize, const L: usize>(
-    p: &[[[f64; L]; N]; N],
-    st: &mut State<N, L>,
-    gq: &[[f64; L]; N],
-) {
-    let x = &st.xlo;
+    p: &[Cols<N, L>; N],
+    x: &Cols<N, L>,
+    gq: &Cols<N, L>,
+) -> Cols<N, L> {
     let k = if N < 4 { N } else { 4 };
-    let mut acc = [[[0.0; L]; N]; 4];
-    for c in 0..k {
-        for i in 0..N {
-            for l in 0..L {
-                acc[c][i][l] = p[c][i][l] * x[c][l];
-            }
+    let part = |c: usize| {
+        let mut s = scale(&p[c], &x[c]);
+        let mut j = c + k;
+        while j < N {
+            s = add(&s, &scale(&p[j], &x[j]));
+            j += k;
         }
+        s
+    };
+    let leaf = add(gq, x);
+    match k {
+        1 => add(&part(0), &leaf),
+        2 => add(&add(&part(0), &leaf), &part(1)),
+        3 => add(&add(&part(0), &part(2)), &add(&part(1), &leaf)),
+        _ => add(
+            &add(&add(&part(0), &part(3)), &part(2)),
+            &add(&part(1), &leaf),
+        ),
     }
-    for j in k..N {
-        let c = j % k;
-        for i in 0..N {
-            for l in 0..L {
-                acc[c][i][l] += p[j][i][l] * x[j][l];
-            }
-        }
-    }
-    let mut out = [[0.0; L]; N];
+}
+
+/// Whether a live lane's state `X + x̃` is not finite (branch-free over the lanes: one test a
+/// step when every lane is finite).
+#[inline(always)]
+fn any_bad<const N: usize, const L: usize>(
+    live: &[bool; L],
+    xhi: &Cols<N, L>,
+    xlo: &Cols<N, L>,
+) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    let mut bad = false;
     for i in 0..N {
         for l in 0..L {
-            let leaf = gq[i][l] + x[i][l];
-            let a = |c: usize| acc[c][i][l];
-            // pairwise over the leaves (a0, …, a(k−1), leaf)
-            out[i][l] = match k {
-                1 => a(0) + leaf,
-                2 => (a(0) + leaf) + a(1),
-                3 => (a(0) + a(2)) + (a(1) + leaf),
-                _ => ((a(0) + a(3)) + a(2)) + (a(1) + leaf),
-            };
+            bad |= live[l] & ((xhi[i][l] + xlo[i][l]).to_bits() & EXP == EXP);
         }
     }
-    st.xlo = out;
+    bad
 }
 
 /// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, `g + q`.
@@ -478,6 +491,18 @@ fn after_step<const N: usize, const L: usize>(
     st: &mut State<N, L>,
 ) {
     st.steps += 1;
+    if st.any_resting || st.steps == st.next_fold {
+        bookkeeping(p, g, st);
+    }
+}
+
+/// The rare part of [`after_step`]: resting lanes and folds.
+#[inline(always)]
+fn bookkeeping<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    g: &[[f64; L]; N],
+    st: &mut State<N, L>,
+) {
     if st.any_resting {
         for l in 0..L {
             if st.resting[l] {
@@ -545,6 +570,9 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
     fn first_non_finite(&self) -> Option<usize> {
         self.first_non_finite_in(0)
     }
+    fn any_non_finite(&self) -> bool {
+        any_bad(&self.live, &self.st.xhi, &self.st.xlo)
+    }
     fn first_non_finite_in(&self, l: usize) -> Option<usize> {
         (0..N).find(|&i| !(self.st.xhi[i][l] + self.st.xlo[i][l]).is_finite())
     }
@@ -563,11 +591,13 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
         dt: f64,
         (k, end): (usize, usize),
         mut rec: Option<(&mut Schedule, &mut K)>,
-        _check: Option<(&mut [Result<()>], &mut usize)>,
+        mut check: Option<(&mut [Result<()>], &mut usize)>,
     ) -> bool {
-        // the driver's loop (`steps`), on a copy of the state in local variables; absorbing,
-        // so never checked inside
+        // the driver's loop (`steps`), on a copy of the state in local variables (the small
+        // part x̃, the only one every step changes, as a value of its own); absorbing, so
+        // never checked inside
         let mut st = self.st;
+        let mut xlo = st.xlo;
         // D u of the held input (moved out of `self` for the loop; empty, unallocated, else)
         let du = if HELD {
             std::mem::take(&mut self.du)
@@ -577,15 +607,37 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
         for j in k..end {
             let (_, tm, t1) = times(grid, dt, j);
             if HELD {
-                self.held_step(&mut st);
+                xlo = kernel(&self.p, &xlo, &st.gq);
             } else {
                 Self::sample(&self.sampler, &mut self.ubuf, input, tm, &mut self.um);
                 Self::sample(&self.sampler, &mut self.ubuf, input, t1, &mut self.u1);
-                self.general_step(&mut st);
+                let gq = add(&self.input_term(&self.u0, &self.um, &self.u1), &st.q);
+                xlo = kernel(&self.p, &xlo, &gq);
+                std::mem::swap(&mut self.u0, &mut self.u1);
+            }
+            st.steps += 1;
+            if st.any_resting || st.steps == st.next_fold {
+                st.xlo = xlo;
+                bookkeeping(&self.p, &self.g, &mut st);
+                xlo = st.xlo;
+            }
+            if let Some((status, live)) = check.as_mut()
+                && any_bad(&self.live, &st.xhi, &xlo)
+            {
+                // the slow path: the state back into `self` for the driver's failure handling
+                st.xlo = xlo;
+                self.st = st;
+                if fail_now(self, grid, status, live, j) && **live == 0 {
+                    if HELD {
+                        self.du = du;
+                    }
+                    return true;
+                }
             }
             if let Some((schedule, sink)) = rec.as_mut()
                 && j + 1 == schedule.next
             {
+                st.xlo = xlo;
                 if HELD {
                     self.record_from(&st, &du, *sink, t1);
                 } else {
@@ -594,6 +646,7 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
                 schedule.advance();
             }
         }
+        st.xlo = xlo;
         if HELD {
             self.du = du;
         }

@@ -95,6 +95,8 @@ struct Fixed<const N: usize, const M: usize, const P: usize, const FOH: bool> {
     x: SVector<f64, N>,
     /// the input at the start of the step (after a step: at its end)
     u0: SVector<f64, M>,
+    /// `x`, `u0` saved for a replay
+    saved: (SVector<f64, N>, SVector<f64, M>),
 }
 
 impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M, P, FOH> {
@@ -107,6 +109,7 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M
             d: fixed(r.d),
             x: SVector::<f64, N>::from_column_slice(x0),
             u0: SVector::zeros(),
+            saved: (SVector::zeros(), SVector::zeros()),
         }
     }
 }
@@ -114,6 +117,16 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M
 impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
     for Fixed<N, M, P, FOH>
 {
+    // A non-finite state stays non-finite: every new component is a dense sum over the old
+    // ones (`Φ x`, no product skipped), and `0 · ±∞`, `∞ − ∞` and every operation on NaN
+    // are NaN; so the driver checks every few steps and replays from `save` on failure.
+    const ABSORBING: bool = true;
+    fn save(&mut self) {
+        self.saved = (self.x, self.u0);
+    }
+    fn restore(&mut self) {
+        (self.x, self.u0) = self.saved;
+    }
     #[inline(always)]
     fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
         input.eval(t0, self.u0.as_mut_slice());
@@ -152,6 +165,8 @@ struct General<const FOH: bool> {
     /// the next state
     xn: DVector<f64>,
     y: DVector<f64>,
+    /// `z` saved for a replay
+    saved: DVector<f64>,
 }
 
 impl<const FOH: bool> General<FOH> {
@@ -177,11 +192,20 @@ impl<const FOH: bool> General<FOH> {
             z,
             xn: DVector::zeros(n),
             y: DVector::zeros(p),
+            saved: DVector::zeros(n + terms * m),
         }
     }
 }
 
 impl<const FOH: bool> Stepper for General<FOH> {
+    // as for `Fixed`: `gemv` is a dense sum (no product skipped), so non-finite stays
+    const ABSORBING: bool = true;
+    fn save(&mut self) {
+        self.saved.copy_from(&self.z);
+    }
+    fn restore(&mut self) {
+        self.z.copy_from(&self.saved);
+    }
     #[inline(always)]
     fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
         let (n, m) = (self.n, self.m);

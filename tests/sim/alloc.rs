@@ -204,3 +204,58 @@ fn a_fixed_size_in_place_run_allocates_only_its_propagator() {
     // per thread, whatever the suite's other tests do in parallel
     assert!(n > 0, "the counting allocator saw no allocation");
 }
+
+#[cfg(feature = "rayon")]
+#[test]
+fn lane_batches_do_not_allocate_per_step() {
+    // on a one-thread pool every task runs on the thread that counts: a batch allocates per
+    // run (propagators, responses), never per step, whatever destination
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let sim = Rk4::new(1e-3).unwrap();
+    for (n, variants) in [(3usize, 9usize), (16, 5)] {
+        let models: Vec<StateSpace> = (0..variants)
+            .map(|k| {
+                let mut ss = system(n, 1, 1);
+                let a = ss.a() * (1.0 + 0.1 * k as f64);
+                ss = StateSpace::new(a, ss.b().clone(), ss.c().clone(), ss.d().clone()).unwrap();
+                ss
+            })
+            .collect();
+        let u = StepInput::unit();
+        let x0 = vec![0.0; n];
+        let count = |t_end: f64, every: usize| {
+            pool.install(|| {
+                let summary = allocs_of(|| {
+                    let r = sim.run_batch(
+                        &models,
+                        &u,
+                        &x0[..],
+                        t_end,
+                        Record::every(every).summary(|r| r.n_samples()),
+                    );
+                    assert!(r.iter().all(|r| r.is_ok()));
+                });
+                let streamed = allocs_of(|| {
+                    let r = sim.run_batch(
+                        &models,
+                        &u,
+                        &x0[..],
+                        t_end,
+                        Record::every(every).stream_each(|_, _, x, _| {
+                            std::hint::black_box(x);
+                        }),
+                    );
+                    assert!(r.iter().all(|r| r.is_ok()));
+                });
+                (summary, streamed)
+            })
+        };
+        // decimated so the summary's responses hold the same number of samples both times
+        let (short, long) = (count(0.1, 100), count(100.0, 100_000));
+        assert_eq!(short.1, long.1, "n = {n}: streamed batch");
+        assert_eq!(short.0, long.0, "n = {n}: summary batch");
+    }
+}

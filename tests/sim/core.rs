@@ -483,6 +483,74 @@ fn divergence_is_an_error_naming_time_and_step() {
 }
 
 #[test]
+fn a_stream_sees_no_sample_past_the_divergence_and_every_path_names_the_same_step() {
+    // dx/dt = 100 x (h = 0.01, RK4 multiplies by q = 2.708.. a step; the exact hold by e):
+    // a stream (checked every step, before its sample) and a response (checked every few
+    // steps, replayed exactly on failure) fail at the same step, and the stream's last sample
+    // is the step before it, finite
+    let ss = StateSpace::new(
+        DMatrix::from_element(1, 1, 100.0),
+        DMatrix::zeros(1, 1),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::zeros(1, 1),
+    )
+    .unwrap();
+    let (rk4, zoh) = (Rk4::new(0.01).unwrap(), Zoh::new(0.01).unwrap());
+    let first_inf_zoh = f64::MAX.ln().ceil() as usize; // e^k > f64::MAX from k = 710
+    let step_of = |e: Error| match e {
+        Error::Diverged { step, .. } => step,
+        other => panic!("{other:?}"),
+    };
+    let mut last = (0usize, 0.0f64);
+    let mut seen = 0usize;
+    let mut on_sample = |_t: f64, x: &[f64], _y: &[f64]| {
+        assert!(x[0].is_finite(), "a non-finite sample reached the stream");
+        last = (seen, x[0]);
+        seen += 1;
+    };
+    let streamed = step_of(
+        rk4.run(
+            &ss,
+            &Zero(1),
+            &[1.0],
+            100.0,
+            Record::all().stream(&mut on_sample),
+        )
+        .unwrap_err(),
+    );
+    let stored = step_of(rk4.initial_response(&ss, &[1.0], 100.0).unwrap_err());
+    assert_eq!(streamed, stored);
+    assert_eq!(
+        last.0 + 1,
+        streamed,
+        "the stream ends at the step before the divergence"
+    );
+    let (mut seen_zoh, mut finite) = (0usize, true);
+    let zoh_streamed = step_of(
+        zoh.run(
+            &ss,
+            &Zero(1),
+            &[1.0],
+            100.0,
+            Record::all().stream(|_, x, _| {
+                finite &= x[0].is_finite();
+                seen_zoh += 1;
+            }),
+        )
+        .unwrap_err(),
+    );
+    let zoh_stored = step_of(zoh.initial_response(&ss, &[1.0], 100.0).unwrap_err());
+    assert!(finite, "a non-finite sample reached the stream");
+    assert_eq!(zoh_streamed, zoh_stored);
+    assert_eq!(seen_zoh, zoh_streamed);
+    // the rounded products of e may overflow one step either side of the exact count
+    assert!(
+        zoh_stored.abs_diff(first_inf_zoh) <= 1,
+        "{zoh_stored} vs {first_inf_zoh}"
+    );
+}
+
+#[test]
 fn impulse_is_the_exact_state_jump() {
     let mut rng = Rng::new(3);
     let ss = random_stable(&mut rng, 3, 2, 2, 0.5);

@@ -215,6 +215,36 @@ fn shared_input_and_state_batches_equal_single_runs() {
 }
 
 #[test]
+fn discrete_variants_in_a_batch_run_their_own_recursion_as_alone() {
+    // discrete models (their own samples, whatever the step) mixed with continuous ones:
+    // every result is its single run, bit for bit
+    let base = crate::common::lti::dc_motor();
+    let mut models = Vec::new();
+    for k in 0..6 {
+        let mut a = base.a().clone();
+        a[(0, 0)] *= 1.0 + 0.05 * k as f64;
+        let c = StateSpace::new(a, base.b().clone(), base.c().clone(), base.d().clone()).unwrap();
+        models.push(if k % 2 == 0 {
+            c.c2d(1e-4 * (1 + k) as f64, C2d::Zoh).unwrap()
+        } else {
+            c
+        });
+    }
+    let sim = Rk4::new(1e-5).unwrap();
+    let u = OnInput {
+        signal: StepInput::unit(),
+        index: 0,
+        n: 2,
+    };
+    let batch = sim.run_batch(&models, &u, &[0.0; 3], 0.01, Record::all());
+    for (m, r) in models.iter().zip(&batch) {
+        let one = sim.run(m, &u, &[0.0; 3], 0.01, Record::all()).unwrap();
+        assert!(same_bits(r.as_ref().unwrap(), &one));
+    }
+    assert_eq!(batch[0].as_ref().unwrap().n_samples(), 101);
+}
+
+#[test]
 fn a_diverging_variant_fails_alone_at_its_own_step() {
     // unstable variants among stable ones: each unstable one fails at the step its single run
     // fails, naming the same state; the others are unaffected
