@@ -12,14 +12,16 @@
 //! | one summary value per variant | [`.summary(f)`](Record::summary) | `Vec<Result<R>>` |
 //! | a closure `f(variant, t, x, y)`, nothing stored | [`.stream_each(f)`](Record::stream_each) | `Vec<Result<()>>` |
 //!
-//! **Lanes.** LTI variants ([`StateSpace`](crate::StateSpace)) of equal sizes with 1–16 states
-//! run several in lockstep, one lane each of the fixed-size stepper (4 or 8 lanes, as fill the
+//! **Lanes.** Continuous LTI variants ([`StateSpace`](crate::StateSpace)) of equal sizes with
+//! 1–4 states run several in lockstep, one lane each of the fixed-size stepper (4 or 8 lanes, as fill the
 //! vector registers the build targets: build with `RUSTFLAGS="-C target-cpu=native"` for the
 //! widest the machine has), so a core steps several variants for little more than the cost
 //! of one: a single run of a small model is a chain of dependent multiply-adds that leaves most
 //! of the core idle. Each lane does the operations of its single run in the same order, so a
 //! variant's results are those of [`Rk4::run`], bit for bit, whatever its neighbours; a
-//! variant that diverges fails alone. Other systems run one by one, several variants a task.
+//! variant that diverges fails alone. Other systems (larger models, where a single run already
+//! has several independent row sums and lanes measured slower; discrete-time models, on their
+//! own samples; nonlinear models) run one by one.
 //!
 //! Runs go to the current rayon pool; to choose the number of threads, run inside
 //! `rayon::ThreadPoolBuilder::new().num_threads(k).build()?.install(|| ...)`.

@@ -309,6 +309,15 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         for l in 0..L {
             if self.live[l] {
                 let x: [f64; N] = std::array::from_fn(|i| st.xhi[i][l] + st.xlo[i][l]);
+                if let ([row], [d]) = (&self.c[..], du) {
+                    // one output (the common case): sizes known to the compiler
+                    let mut acc = row[0][l] * x[0];
+                    for j in 1..N {
+                        acc += row[j][l] * x[j];
+                    }
+                    sink.record_lane(l, t, &x, &[acc + d[l]]);
+                    continue;
+                }
                 let (c, y_out) = (&self.c, &mut self.y_out);
                 for r in 0..y_out.len().min(c.len()).min(du.len()) {
                     let row = &c[r];
@@ -605,10 +614,10 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
             Vec::new()
         };
         for j in k..end {
-            let (_, tm, t1) = times(grid, dt, j);
             if HELD {
                 xlo = kernel(&self.p, &xlo, &st.gq);
             } else {
+                let (_, tm, t1) = times(grid, dt, j);
                 Self::sample(&self.sampler, &mut self.ubuf, input, tm, &mut self.um);
                 Self::sample(&self.sampler, &mut self.ubuf, input, t1, &mut self.u1);
                 let gq = add(&self.input_term(&self.u0, &self.um, &self.u1), &st.q);
@@ -638,6 +647,8 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
                 && j + 1 == schedule.next
             {
                 st.xlo = xlo;
+                // the sample's time, computed only for the samples kept
+                let (_, _, t1) = times(grid, dt, j);
                 if HELD {
                     self.record_from(&st, &du, *sink, t1);
                 } else {

@@ -392,9 +392,16 @@ pub(crate) const fn lanes_for(n: usize) -> usize {
     }
 }
 
+/// Largest model run in lane groups. Measured on this crate's bench machine (`bench_report`,
+/// default target): at 16 states four lanes ran at 0.5–0.6× the speed of single runs (the
+/// lane kernel's 16 × 16 × 4 matrix and its temporaries leave the registers; a single run of
+/// that size already has 16 independent row sums), so above this size variants run alone,
+/// several a task, each on the fixed-size stepper.
+const MAX_LANE_N: usize = 4;
+
 /// The lane width of a group of `n`-state models (1: they run alone).
 pub(crate) fn group_width(n: usize) -> usize {
-    if (1..=MAX_FIXED_N).contains(&n) {
+    if (1..=MAX_LANE_N.min(MAX_FIXED_N)).contains(&n) {
         lanes_for(n)
     } else {
         1
@@ -402,7 +409,7 @@ pub(crate) fn group_width(n: usize) -> usize {
 }
 
 /// Runs LTI variants (validated, one grid) into one sink each: variants of equal sizes with
-/// 1–16 states in lane groups of [`lanes_for`] (each lane the numbers of its single run), the
+/// 1–[`MAX_LANE_N`] states in lane groups of [`lanes_for`] (each lane the numbers of its single run), the
 /// others one by one.
 pub(crate) fn run_group<I: Input + ?Sized, K: Sink>(
     models: &[&StateSpace],
