@@ -13,6 +13,8 @@
 //! The nonlinear loops evaluate the same equations with the parameters as constants (the
 //! pendulum without its torque and friction terms, which are zero here); the library's models
 //! compute theirs from their parameter structs, which is part of what the ratio measures.
+// the hand-written loops index their stack arrays on purpose (the form the limit is)
+#![allow(clippy::needless_range_loop)]
 
 use std::hint::black_box;
 

@@ -466,8 +466,8 @@ fn fold<const N: usize, const L: usize>(
     due: [bool; L],
 ) {
     for i in 0..N {
-        for l in 0..L {
-            if due[l] {
+        for (l, &d) in due.iter().enumerate() {
+            if d {
                 (st.xhi[i][l], st.xlo[i][l]) = two_sum(st.xhi[i][l], st.xlo[i][l]);
             }
         }
@@ -527,9 +527,9 @@ fn bookkeeping<const N: usize, const L: usize>(
     }
     if st.steps == st.next_fold {
         let due = std::array::from_fn(|l| st.fold_at[l] == st.steps);
-        for l in 0..L {
-            if due[l] {
-                st.fold_at[l] += FOLD_EVERY;
+        for (f, d) in st.fold_at.iter_mut().zip(due) {
+            if d {
+                *f += FOLD_EVERY;
             }
         }
         st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);

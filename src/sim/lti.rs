@@ -456,7 +456,7 @@ pub(crate) fn run_group<I: Input + ?Sized, K: Sink>(
                     shared,
                 };
                 let mut stepper = Lanes::<N, L, _>::new(&parts, inputs);
-                drive_lanes(&mut stepper, &inputs, &grid, &mut LaneSinks(sinks), status);
+                drive_lanes(&mut stepper, &inputs, grid, &mut LaneSinks(sinks), status);
             },
             _ => unreachable!("lane groups have 1 to {MAX_FIXED_N} states"));
         i = j;
