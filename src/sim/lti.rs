@@ -36,8 +36,8 @@
 //! runs with small steps do not drift by rounding (the split form, `sim/lanes.rs`). Models of
 //! 1–16 states run in the fixed-size stepper of `sim/lanes.rs` (sizes known at compile time,
 //! chosen once per run; the lane batches of `Rk4::run_batch` are the same stepper with several
-//! variants in lockstep), larger ones in [`General`] (the same arithmetic on heap vectors, a
-//! matrix–vector product four columns at a time).
+//! variants in lockstep, for 1–4 states), larger ones in the general stepper (the same
+//! arithmetic on heap vectors, a matrix–vector product four columns at a time).
 
 use nalgebra::DMatrix;
 
