@@ -418,15 +418,7 @@ fn kernel<const N: usize, const L: usize>(
     gq: &Cols<N, L>,
 ) -> Cols<N, L> {
     let k = if N < 4 { N } else { 4 };
-    let part = |c: usize| {
-        let mut s = scale(&p[c], &x[c]);
-        let mut j = c + k;
-        while j < N {
-            s = add(&s, &scale(&p[j], &x[j]));
-            j += k;
-        }
-        s
-    };
+    let part = |c: usize| part_sum(p, x, c, k);
     let leaf = add(gq, x);
     match k {
         1 => add(&part(0), &leaf),
@@ -437,6 +429,24 @@ fn kernel<const N: usize, const L: usize>(
             &add(&part(1), &leaf),
         ),
     }
+}
+
+/// The partial sum `Σ P_j x_j` over the columns `j = c, c + k, c + 2k, …` (in increasing `j`)
+/// of [`kernel`]; a function of its own so it is inlined (a closure was not, measured).
+#[inline(always)]
+fn part_sum<const N: usize, const L: usize>(
+    p: &[Cols<N, L>; N],
+    x: &Cols<N, L>,
+    c: usize,
+    k: usize,
+) -> Cols<N, L> {
+    let mut s = scale(&p[c], &x[c]);
+    let mut j = c + k;
+    while j < N {
+        s = add(&s, &scale(&p[j], &x[j]));
+        j += k;
+    }
+    s
 }
 
 /// Whether a live lane's state `X + x̃` is not finite (branch-free over the lanes: one test a
