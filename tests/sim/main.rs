@@ -16,6 +16,7 @@ mod common {
 mod alloc;
 mod batch;
 mod core;
+mod display;
 mod inputs;
 mod lanes;
 mod reference;
