@@ -68,6 +68,7 @@ fn row(name: &str, ours: f64, limit: f64, goal: Goal) {
             )
         }
         Goal::Ns(g) => ("".into(), format!("<= {g} ns {}", mark(ours <= g))),
+        Goal::Info if limit.is_nan() => (String::new(), String::new()),
         Goal::Info => (format!("{:.2}x", ours / limit), String::new()),
     };
     let limit = if limit.is_nan() {
