@@ -341,7 +341,7 @@ fn diagram(dir: &std::path::Path) -> Result<Reduced, Box<dyn std::error::Error>>
         fmt_poles(&cancelled.cancelled)
     );
     let red = balred(&min.system, 2, Reduction::Truncate)?;
-    let w = logspace(-1.0, 5.0, 600);
+    let w = logspace(-1.0, 5.0, 600)?;
     let (gf, gr, gm) = (
         full.freq_response(&w),
         red.system.freq_response(&w),

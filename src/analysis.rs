@@ -7,8 +7,10 @@
 use nalgebra::{DMatrix, FullPivLU};
 use num_complex::Complex64;
 
-use crate::error::{Error, Result};
-use crate::linalg::condition::well_conditioned;
+use crate::error::{Error, Result, check_finite_matrix};
+use crate::linalg::balance::balanced_similarity;
+use crate::linalg::deflate::zero_part;
+use crate::linalg::tolerance::rounding_bound;
 use crate::lti::TimeDomain;
 use crate::poly::Poly;
 use crate::ss::StateSpace;
@@ -17,8 +19,13 @@ use crate::tf::TransferFunction;
 /// Natural frequency, damping ratio and time constant of one pole. For a discrete-time pole
 /// `z` they are those of the continuous-time pole `s = ln z / Ts` that `z = e^{s Ts}` samples
 /// (principal logarithm, as python-control's `damp`); `pole` is then `z`.
+///
+/// Deserialisation (feature `serde`) reads the pole (finite) and recomputes the rest as
+/// [`damp`] does, so the undefined and infinite values (ζ of a pole at 0, τ of a pole on the
+/// imaginary axis — `null` in JSON) come back as they were.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawPoleInfo"))]
 pub struct PoleInfo {
     /// The pole.
     pub pole: Complex64,
@@ -30,6 +37,22 @@ pub struct PoleInfo {
     /// Time constant `τ = −1 / Re p` of a pole (the envelope's for a complex pair); infinite
     /// for poles on the imaginary axis, negative for unstable poles.
     pub time_constant: f64,
+}
+
+/// A [`PoleInfo`] as serialised: only the pole is read.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawPoleInfo {
+    pole: Complex64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawPoleInfo> for PoleInfo {
+    type Error = Error;
+    fn try_from(r: RawPoleInfo) -> Result<PoleInfo> {
+        crate::error::check_finite("pole", &[r.pole.re, r.pole.im])?;
+        Ok(damp(&[r.pole])[0])
+    }
 }
 
 /// `ω_n`, `ζ` and `τ` of every pole, in the order given.
@@ -166,7 +189,41 @@ pub fn time_constants(poles: &[Complex64]) -> Vec<f64> {
 }
 
 /// `n` frequencies spaced evenly in log10 from `10^lo` to `10^hi` (inclusive).
-pub fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+///
+/// # Errors
+/// [`Error::TooLarge`] for more than [`MAX_POINTS`](crate::limits::MAX_POINTS) points (refused
+/// before any allocation: `logspace(0, 1, usize::MAX)` overflowed); [`Error::InvalidParameter`]
+/// when `lo` or `hi` is not finite or `10^lo`, `10^hi` leave the range of f64 (0 or ∞).
+///
+/// ```
+/// let w = dynsys::analysis::logspace(-1.0, 2.0, 4)?;
+/// assert_eq!(w, vec![0.1, 1.0, 10.0, 100.0]);
+/// # Ok::<(), dynsys::Error>(())
+/// ```
+pub fn logspace(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
+    crate::error::check_limit(
+        "points of logspace",
+        n as f64,
+        crate::limits::MAX_POINTS as f64,
+    )?;
+    for (name, v) in [
+        ("logspace lower exponent lo", lo),
+        ("logspace upper exponent hi", hi),
+    ] {
+        let p = 10f64.powf(v);
+        if !(p.is_finite() && p > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: name.into(),
+                value: v,
+                reason: "10^value must be a positive finite f64 (|value| below about 307)".into(),
+            });
+        }
+    }
+    Ok(log_points(lo, hi, n))
+}
+
+/// [`logspace`] unchecked, for the crate's own grids (sizes and exponents it bounds itself).
+pub(crate) fn log_points(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     match n {
         0 => Vec::new(),
         1 => vec![10f64.powf(lo)],
@@ -217,41 +274,44 @@ impl TransferFunction {
 }
 
 impl StateSpace {
-    /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m) — in discrete time `C (I − A)⁻¹ B + D`,
-    /// the gain at `z = 1`.
+    /// Steady-state gain matrix `−C A⁻¹ B + D` (p×m), each entry the limit `s → 0+` of its
+    /// transfer function — in discrete time `C (I − A)⁻¹ B + D`, the gain at `z = 1`, each
+    /// entry the limit `z → 1+` (computed as below on `A − I`, whose poles at the origin are
+    /// those of A at 1).
     ///
-    /// Where A (in discrete time `I − A`) is singular, each entry is the limit `s → 0+`
-    /// (`z → 1+`) of its transfer function (as [`TransferFunction::dc_gain`]): ±∞ where an
-    /// integrator reaches the output, finite where it does not (the dc motor's speed has a
-    /// finite gain although its A is singular).
+    /// Without a pole at the origin, `A X = B` is solved on the balanced realisation (full
+    /// pivoting). With `k` poles at the origin ([`poles`](StateSpace::poles) exactly 0), the
+    /// result is computed **structurally**: the eigenvalue-0 part is split off by orthogonal
+    /// similarities and a decoupling Sylvester equation, `G(s) = Ĉ1 (sI − N)⁻¹ B̂1 +
+    /// Ĉ2 (sI − M)⁻¹ B̂2 + D` with `N` nilpotent and `M` invertible. The first term is purely
+    /// polar, `Σ_l Ĉ1 N^l B̂1 / s^{l+1}`: an entry is ±∞ (the sign of its limit from
+    /// `s → 0+`, as [`TransferFunction::dc_gain`]) where one of its polar coefficients is
+    /// above its rounding-error bound, and `D − Ĉ2 M⁻¹ B̂2` elsewhere. So an integrator that an
+    /// entry cannot see — uncontrollable from its input or unobservable from its output —
+    /// gives that entry its finite gain, without the rounded numerator of its transfer
+    /// function having to keep an exact zero at the origin (python-control's
+    /// `test_dc_gain_integrator` system: entry (0, 3) is `2 s / (s − 2)³`, gain 0).
     ///
     /// # Errors
-    /// As [`transfer_function`](Self::transfer_function), used for singular A.
+    /// As [`poles`](StateSpace::poles); [`Error::Singular`] if the part without the poles at
+    /// the origin is singular to working precision after all; [`Error::NonFiniteEntry`] if a
+    /// finite gain overflows f64.
     pub fn dc_gain(&self) -> Result<DMatrix<f64>> {
         let n = self.n_states();
         if n == 0 {
             return Ok(self.d().clone());
         }
-        // G(0) = D − C A⁻¹ B; G(1) = D − C (A − I)⁻¹ B
-        let shifted = match self.domain() {
-            TimeDomain::Continuous => self.a().clone(),
-            TimeDomain::Discrete { .. } => self.a() - DMatrix::<f64>::identity(n, n),
-        };
-        let lu = FullPivLU::new(shifted);
-        if well_conditioned(&lu)
-            && let Some(x) = lu.solve(self.b())
-        {
-            return Ok(self.d() - self.c() * x);
+        match self.domain() {
+            TimeDomain::Continuous => structural_dc_gain(self.a(), self.b(), self.c(), self.d()),
+            // G(1) = D + C (I − A)⁻¹ B = D − C (A − I)⁻¹ B, and z → 1+ is s = z − 1 → 0+
+            TimeDomain::Discrete { .. } => structural_dc_gain(
+                &(self.a() - DMatrix::<f64>::identity(n, n)),
+                self.b(),
+                self.c(),
+                self.d(),
+            ),
         }
-        let mut g = DMatrix::zeros(self.n_outputs(), self.n_inputs());
-        for i in 0..self.n_outputs() {
-            for j in 0..self.n_inputs() {
-                g[(i, j)] = self.transfer_function(i, j)?.dc_gain();
-            }
-        }
-        Ok(g)
     }
-
     /// `ω_n`, `ζ`, `τ` of every pole ([`damp`]; in discrete time [`damp_discrete`]).
     ///
     /// # Errors
@@ -268,6 +328,81 @@ impl StateSpace {
     pub fn time_constants(&self) -> Result<Vec<f64>> {
         Ok(time_constants_in(&self.poles()?, self.domain()))
     }
+}
+
+/// `−C A⁻¹ B + D`, each entry the limit `s → 0+` (see [`StateSpace::dc_gain`]); `n ≥ 1`.
+fn structural_dc_gain(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+) -> Result<DMatrix<f64>> {
+    let n = a.nrows();
+    let k = crate::linalg::eigen::eigenvalues(a)?
+        .iter()
+        .filter(|p| p.re == 0.0 && p.im == 0.0)
+        .count();
+    if k == 0 {
+        // on the balanced realisation: (T⁻¹ A T)(T⁻¹ X) = T⁻¹ B, C X = (C T)(T⁻¹ X)
+        let (a, t) = balanced_similarity(a);
+        let mut b = b.clone();
+        let mut c = c.clone();
+        for i in 0..n {
+            b.row_mut(i).unscale_mut(t[i]);
+            c.column_mut(i).scale_mut(t[i]);
+        }
+        let lu = FullPivLU::new(a);
+        if let Some(x) = lu.solve(&b) {
+            let g = d - c * x;
+            check_finite_matrix("dc gain (it overflows f64)", &g)?;
+            return Ok(g);
+        }
+        return Err(Error::Singular {
+            what: "A in the dc gain −C A⁻¹ B + D (no pole at the origin, yet A is \
+                   singular to working precision)"
+                .into(),
+        });
+    }
+    let zp = zero_part(a, k).ok_or_else(|| Error::Singular {
+        what: format!("the part of A without its {k} poles at the origin, in the dc gain"),
+    })?;
+    let (q1, q2) = (zp.q.columns(0, k), zp.q.columns(k, n - k));
+    let (b1, b2) = (q1.transpose() * b, q2.transpose() * b);
+    let c1 = c * q1;
+    let c2 = c * q2 + &c1 * &zp.y;
+    let bh1 = &b1 - &zp.y * &b2;
+    let finite = d - &c2 * &zp.m_inv * &b2;
+    // magnitudes for the rounding bounds of the polar coefficients Ĉ1 N^l B̂1
+    let (abs_c1, abs_n) = ((c.abs()) * q1.abs(), zp.n.abs());
+    let abs_b1 = q1.abs().transpose() * b.abs() + zp.y.abs() * (q2.abs().transpose() * b.abs());
+    check_finite_matrix("dc gain (it overflows f64)", &finite)?;
+    let mut g = finite;
+    let (mut coef, mut mag) = (c1.clone() * &bh1, abs_c1.clone() * &abs_b1);
+    let mut nl = DMatrix::<f64>::identity(k, k);
+    let mut nl_abs = DMatrix::<f64>::identity(k, k);
+    let mut polar: Vec<(DMatrix<f64>, DMatrix<f64>)> = Vec::with_capacity(k);
+    for l in 0..k {
+        if l > 0 {
+            nl = &nl * &zp.n;
+            nl_abs = &nl_abs * &abs_n;
+            coef = &c1 * &nl * &bh1;
+            mag = &abs_c1 * &nl_abs * &abs_b1;
+        }
+        polar.push((coef.clone(), mag.clone()));
+    }
+    for i in 0..c.nrows() {
+        for j in 0..b.ncols() {
+            // the highest power of 1/s with a coefficient above its rounding bound
+            let lead = polar
+                .iter()
+                .rev()
+                .find(|(c, m)| c[(i, j)].abs() > rounding_bound(2 * n + 2, m[(i, j)]));
+            if let Some((c, _)) = lead {
+                g[(i, j)] = f64::INFINITY.copysign(c[(i, j)]);
+            }
+        }
+    }
+    Ok(g)
 }
 
 #[cfg(test)]

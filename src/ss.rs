@@ -9,7 +9,7 @@ use approx::{AbsDiffEq, RelativeEq};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use crate::error::{Error, Result, check_finite, check_index};
+use crate::error::{Error, Result, check_finite_matrix, check_index};
 use crate::format::{Digits, labelled_matrix};
 use crate::linalg::balance::balanced_similarity;
 use crate::linalg::condition::invert_checked;
@@ -42,8 +42,13 @@ use crate::lti::{FeedbackSign, Operand, TimeDomain, joint_domain};
 /// assert!(theta_ea.approx_eq(&want, 1e-12));
 /// # Ok::<(), dynsys::Error>(())
 /// ```
+///
+/// Deserialisation (feature `serde`) goes through [`StateSpace::new`]: each matrix's declared
+/// shape is checked against its data before it is built, then the shapes against each other
+/// and the entries for finiteness; a discrete model's sample time is checked.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawStateSpace"))]
 pub struct StateSpace {
     a: DMatrix<f64>,
     b: DMatrix<f64>,
@@ -73,7 +78,7 @@ impl StateSpace {
     /// # Errors
     /// [`Error::DimensionMismatch`] naming the matrix whose size does not fit (A must be square,
     /// B must have A's rows, C A's columns, D C's rows and B's columns);
-    /// [`Error::NonFinite`] naming the matrix and the (row-major) index of a NaN or infinite
+    /// [`Error::NonFiniteEntry`] naming the matrix and the (row, column) of a NaN or infinite
     /// entry.
     pub fn new(
         a: DMatrix<f64>,
@@ -107,10 +112,7 @@ impl StateSpace {
             ));
         }
         for (name, m) in [("A", &a), ("B", &b), ("C", &c), ("D", &d)] {
-            check_finite(
-                &format!("matrix {name} (row-major)"),
-                m.transpose().as_slice(),
-            )?;
+            check_finite_matrix(&format!("matrix {name}"), m)?;
         }
         Ok(StateSpace {
             a,
@@ -189,7 +191,7 @@ impl StateSpace {
     /// A static gain `y = D u` (no states).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite entry.
+    /// [`Error::NonFiniteEntry`] for a non-finite entry.
     pub fn from_gain(d: DMatrix<f64>) -> Result<StateSpace> {
         let (p, m) = shape(&d);
         StateSpace::new(
@@ -235,10 +237,15 @@ impl StateSpace {
 
     /// Poles: eigenvalues of A, sorted by real part, then imaginary part.
     ///
-    /// Eigenvalues that the structure of A isolates (a row or column with zero off-diagonal
-    /// entries, as an integrator's column in a companion form) are taken out exactly; the rest
-    /// come from nalgebra's real Schur form of the scaled and balanced matrix. Eigenvalues within `16 n ε ‖A‖` of the origin — below the backward error of the
-    /// eigenvalue computation — are returned as exactly 0, so integrators stay integrators.
+    /// A is split into the diagonal blocks of its block-triangular form (a series connection,
+    /// an integrator's column in a companion form); a 1×1 block is an eigenvalue exactly. Each
+    /// larger block is scaled, balanced, reduced to real Schur form, and every eigenvalue
+    /// refined by Newton steps on the block's characteristic function (Hyman's method), so
+    /// the poles of a stiff realisation are as accurate as their conditioning after balancing
+    /// allows: the slow pole −1 of `1 / ((s + 1e8)(s + 1e6)(s + 1))` to rounding. A pole is
+    /// returned as exactly 0 only when 0 is an eigenvalue of its block to working precision
+    /// and the pole lies within its own rounding-error radius of 0 — integrators stay
+    /// integrators, a pole at −1e-20 stays −1e-20.
     ///
     /// # Errors
     /// [`Error::NotConverged`] if the Schur iteration fails.
@@ -300,17 +307,18 @@ impl StateSpace {
     /// `A = [[A1, 0], [B2 C1, A2]]`, `B = [[B1], [B2 D1]]`, `C = [D2 C1, C2]`, `D = D2 D1`.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if `other` has not as many inputs as `self` has outputs;
+    /// [`Error::LengthMismatch`] if `other` has not as many inputs as `self` has outputs;
     /// [`Error::TimeDomainMismatch`] if the two are of different time domains (a static gain
     /// joins either).
     pub fn series(&self, other: &StateSpace) -> Result<StateSpace> {
         let domain = joint_domain("series", self.operand(), other.operand())?;
         if other.n_inputs() != self.n_outputs() {
-            return Err(mismatch(
-                "series: inputs of the second system (must equal outputs of the first)",
-                (self.n_outputs(), 1),
-                (other.n_inputs(), 1),
-            ));
+            return Err(Error::LengthMismatch {
+                what: "series: inputs of the second system (must equal outputs of the first)"
+                    .into(),
+                expected: self.n_outputs(),
+                found: other.n_inputs(),
+            });
         }
         let (n1, n2) = (self.n_states(), other.n_states());
         let m = self.n_inputs();
@@ -451,6 +459,33 @@ pub(crate) fn frequency_point(domain: TimeDomain, w: f64) -> Complex64 {
     match domain {
         TimeDomain::Continuous => Complex64::new(0.0, w),
         TimeDomain::Discrete { ts } => Complex64::from_polar(1.0, w * ts),
+    }
+}
+
+/// A [`StateSpace`] as serialised, validated by [`StateSpace::new`] on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawStateSpace {
+    a: crate::linalg::shape::RawMatrix,
+    b: crate::linalg::shape::RawMatrix,
+    c: crate::linalg::shape::RawMatrix,
+    d: crate::linalg::shape::RawMatrix,
+    /// validated as it is read (TimeDomain's own deserialisation)
+    #[serde(default)]
+    domain: TimeDomain,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawStateSpace> for StateSpace {
+    type Error = Error;
+    fn try_from(r: RawStateSpace) -> Result<StateSpace> {
+        StateSpace::new(
+            r.a.into_matrix("matrix A")?,
+            r.b.into_matrix("matrix B")?,
+            r.c.into_matrix("matrix C")?,
+            r.d.into_matrix("matrix D")?,
+        )
+        .map(|g| g.in_domain(r.domain))
     }
 }
 
@@ -626,7 +661,17 @@ mod tests {
         let e = fail(DMatrix::zeros(2, 2), DMatrix::zeros(3, 1));
         assert!(e.to_string().contains("matrix B"), "{e}");
         let e = fail(dmatrix![0.0, f64::NAN; 0.0, 0.0], DMatrix::zeros(2, 1));
-        assert!(matches!(e, Error::NonFinite { index: 1, .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                Error::NonFiniteEntry {
+                    row: 0,
+                    column: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
     }
 
     #[test]

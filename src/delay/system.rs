@@ -27,6 +27,7 @@ use crate::interconnect::{Wiring, append, close};
 use crate::lti::{FeedbackSign, TimeDomain};
 use crate::sim::Input;
 use crate::sim::plumbing::{Dims, RunRk4, Sink, Start};
+use crate::sim::stability::ModesMatrix;
 use crate::ss::StateSpace;
 use crate::tf::TransferFunction;
 
@@ -193,10 +194,16 @@ impl DelayedSystem {
     /// A pure delay `y(t) = u(t − td)` on each of `channels` signals.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a negative or non-finite delay.
+    /// [`Error::InvalidParameter`] for a negative or non-finite delay; [`Error::TooLarge`]
+    /// when its core's `(2 channels)²` entries exceed
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES).
     pub fn pure_delay(td: f64, channels: usize) -> Result<DelayedSystem> {
         check_non_negative("delay Td", td)?;
         let k = channels;
+        crate::limits::check_storage(
+            &format!("entries of the core of a pure delay on {k} channels ((2k)²)"),
+            4.0 * k as f64 * k as f64,
+        )?;
         let mut d = DMatrix::zeros(2 * k, 2 * k);
         for i in 0..k {
             d[(i, k + i)] = 1.0; // y = w
@@ -458,14 +465,14 @@ impl DelayedSystem {
     /// `other`'s.
     ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if `other` has not as many inputs as `self` has outputs.
+    /// [`Error::LengthMismatch`] if `other` has not as many inputs as `self` has outputs.
     pub fn series(&self, other: &DelayedSystem) -> Result<DelayedSystem> {
         if other.n_inputs != self.n_outputs {
-            return Err(Error::DimensionMismatch {
+            return Err(Error::LengthMismatch {
                 what: "series: inputs of the second system (must equal outputs of the first)"
                     .into(),
-                expected: (self.n_outputs, 1),
-                found: (other.n_inputs, 1),
+                expected: self.n_outputs,
+                found: other.n_inputs,
             });
         }
         let ext: Vec<_> = (0..self.n_inputs).map(|j| (j, 0, j, 1.0)).collect();
@@ -568,5 +575,21 @@ impl RunRk4 for DelayedSystem {
         let sys = self.without_zero_delays()?;
         let parts = (&sys.core, sys.n_inputs, sys.n_outputs, &sys.delays[..]);
         crate::sim::delayed::run(parts, start.input, start.x0, start.grid, sink)
+    }
+    fn modes_matrix<I: Input + ?Sized>(&self, _x0: &[f64], _input: &I) -> ModesMatrix<'_> {
+        // the core the run steps (zero delays closed into it), the delays as its inputs
+        Some(std::borrow::Cow::Owned(
+            self.without_zero_delays().ok()?.core.a().clone(),
+        ))
+    }
+    fn checks_own_step(&self) -> bool {
+        // checked in the run, at the inner step
+        true
+    }
+    fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {
+        // every delay replaced by 1 (Padé of order 0): the same dc gain; its poles are not
+        // the delayed loop's
+        let free = self.pade(0).ok()?;
+        Some((free.select_inputs(&[input]).ok()?, false))
     }
 }

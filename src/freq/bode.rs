@@ -200,7 +200,7 @@ mod tests {
     fn phase_unwraps() {
         // triple lag: -270 degrees must not wrap to +90 (moved here from analysis)
         let g = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
-        let w = logspace(-2.0, 3.0, 200);
+        let w = logspace(-2.0, 3.0, 200).unwrap();
         let b = g.bode(&w).unwrap();
         assert!((b.phase_deg.last().unwrap() + 270.0).abs() < 1.0);
         assert!(b.phase_deg.windows(2).all(|p| p[1] <= p[0] + 1e-9));

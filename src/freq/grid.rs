@@ -209,7 +209,7 @@ pub(crate) fn grid_from_features(roots: &[Complex64], extra: &[f64]) -> Vec<f64>
 /// `roots` inside that range, sorted, duplicates merged.
 fn fill_grid(lo: f64, hi: f64, roots: &[Complex64]) -> Vec<f64> {
     let n = ((hi - lo) * POINTS_PER_DECADE).round() as usize + 1;
-    let mut w = crate::analysis::logspace(lo, hi, n.max(2));
+    let mut w = crate::analysis::log_points(lo, hi, n.max(2));
     for r in roots {
         w.extend(resonance_points(*r));
     }

@@ -171,7 +171,7 @@ pub(crate) fn nyquist_of(ch: &Channel) -> Result<Nyquist> {
             break;
         }
         grid.extend(
-            crate::analysis::logspace(top.log10(), top.log10() + 1.0, 101)
+            crate::analysis::log_points(top.log10(), top.log10() + 1.0, 101)
                 .into_iter()
                 .skip(1),
         );

@@ -251,7 +251,7 @@ pub fn root_locus<M: FrequencyDomain + ?Sized>(l: &M) -> Result<RootLocus> {
     let (lo, hi) = ((lo * 1e-3).log10().floor(), (hi * 1e3).log10().ceil());
     let decades = (hi - lo).max(1.0) as usize;
     let mut base = vec![0.0];
-    base.extend(crate::analysis::logspace(
+    base.extend(crate::analysis::log_points(
         lo,
         hi,
         decades * GAINS_PER_DECADE + 1,

@@ -15,8 +15,10 @@
 ///
 /// Their backward error is a modest multiple of `n ε ‖A‖` (Higham, *Accuracy and Stability of
 /// Numerical Algorithms*, ch. 9 and 19); 16 covers the constants of those bounds without
-/// reaching values a model really has. Used for: snapping eigenvalues within `16 n ε ‖A‖` of
-/// the origin to 0 (integrators stay integrators), the smallest-to-largest pivot ratio below
+/// reaching values a model really has. Used for: the error radius of an eigenvalue (the
+/// rounding bound of its characteristic function over the derivative, at least `16 n ε ‖B‖` of
+/// a block reduced by orthogonal similarities) within which it is snapped to 0 (integrators
+/// stay integrators), the smallest-to-largest pivot ratio below
 /// which a matrix is singular to working precision, Markov parameters `c A^k b` below their
 /// accumulated rounding error `16 (n + 1)(k + 1) ε |c| |A|^k |b|` (exactly zero), and the
 /// singular-value ratio of a singular Newton Jacobian in the equilibrium search.
@@ -69,6 +71,34 @@ pub(crate) const PBH_RANK: f64 = 1.4901161193847656e-8;
 
 // ---------------------------------------------------------------------------------------------
 // roots of polynomials
+
+/// Backward error accepted of each computed root `r` of a degree-n polynomial, per degree:
+/// `|p(r)| / Σ |c_k| |r|^k ≤ 16 (n + 1) ε` (the factor times `n + 1`). A backward-stable
+/// method leaves a modest multiple of `n ε`; Newton polishing less. A root beyond it was lost
+/// (a companion matrix's small roots next to a large one) and is found again by Aberth's
+/// iteration; a root still beyond it is an error, not a value.
+pub(crate) const ROOT_BACKWARD_ERROR: f64 = ROUNDING_FACTOR * f64::EPSILON;
+
+/// A computed eigenvalue or root is refined (Newton steps on the characteristic function or the
+/// polynomial) only when the first Newton step is below `1/100` of its distance to the nearest
+/// other computed value: it is then isolated, a simple root whose error the step corrects. In a
+/// cluster — a multiple root split by rounding, `m` values about `δ` apart around the true
+/// root — the step is about `δ / m`, a quarter to a fifth of the gap for double and triple
+/// roots: Newton would pull the cluster's members towards points that are no longer the roots
+/// of any nearby polynomial (the characteristic polynomial rebuilt from a refined triple pole
+/// of `(s + a)³` sampled at 0.1 s was off by 2e-7, from the Schur values by 1e-15), so the
+/// backward-stable unrefined values are kept.
+pub(crate) const REFINE_ISOLATION: f64 = 1e-2;
+
+/// A refined eigenvalue or root that moved by less than its own error radius
+/// (`c n ε Σ|c_k||z|^k / |p'(z)|`, the rounding bound of the evaluation over the derivative) is
+/// reverted to the Schur value when that radius exceeds `1e-13` of its magnitude: the value is
+/// then not determined to 13 digits by its polynomial (clustered roots of a badly conditioned
+/// characteristic polynomial, six poles within 0.04 of z = 1: radius 1e-5), the move is noise,
+/// and it costs the set of values its backward stability (the polynomial rebuilt from them was
+/// off by 1e-6 relative, from the Schur values by 1e-14). A well-determined root (±2j of
+/// `(s + 1)(s² + 4)`, radius 1e-14) keeps its polished value, which may be exact.
+pub(crate) const REFINE_NOISE: f64 = 1e-13;
 
 /// A root `r` with positive imaginary part and a root `l` with negative imaginary part are a
 /// complex-conjugate pair when `|conj(l) − r| ≤ 1e-6 |r|`.
@@ -177,12 +207,34 @@ pub(crate) const GRID_STEP_ROUNDING: f64 = 1e-12;
 pub(crate) const DELAY_STEP_ROUNDING: f64 = 1e-9;
 
 // ---------------------------------------------------------------------------------------------
+// the step-size check of RK4 runs
+
+/// A mode whose real part is positive but within `1e-12` of its magnitude is marginal, not
+/// growing: the eigenvalues of a matrix with modes on the imaginary axis come out with real
+/// parts of rounding size (`1e-16 |λ|`), and `1e-12` keeps a margin of four orders over that
+/// while no growth a user means (a time constant 10¹² times the period) is that small.
+pub(crate) const MARGINAL_MODE: f64 = 1e-12;
+
+/// A step is refused when it makes a decaying or marginal mode grow by more than `1e-12` per
+/// step: `|R(hλ)|` of a marginal mode at a stable step is 1 to rounding (`1e-16`), and a
+/// growth of `1e-12` per step takes 10⁹ steps (the longest run allowed) to reach 0.1 %.
+pub(crate) const STEP_GROWTH: f64 = 1e-12;
+
+// ---------------------------------------------------------------------------------------------
 // Newton iterations (equilibrium search)
 
 /// Default residual tolerance of the Newton equilibrium search: `max_i |f_i| ≤ 1e-12`, about
 /// 10⁴ ε for state derivatives of order 1 — reached in a step or two of quadratic convergence,
 /// after which extra correction steps polish the result to rounding anyway.
 pub(crate) const NEWTON_TOLERANCE: f64 = 1e-12;
+
+/// A point the Newton equilibrium search ends at is an equilibrium only if the next Newton
+/// step is below `1e-6` of the unknowns' scale `max(1, max_k |z_k|)`: at a root of `f` with a
+/// regular Jacobian the step after convergence is rounding (`1e-16` relative), and still below
+/// `1e-6` for a Jacobian conditioned up to 1e10; where `f` only tends to 0 at infinity
+/// (`x' = 1/x`: the step doubles x, its residual 2e-13 at x = 4.4e12 passed the tolerance) the
+/// step is as large as the unknowns themselves.
+pub(crate) const EQUILIBRIUM_STEP: f64 = 1e-6;
 
 /// Sufficient-decrease constant `c` of the damped Newton step (Armijo): the step `α` is taken
 /// when `‖f(z + α dz)‖ ≤ (1 − c α) ‖f(z)‖`; `1e-4` is the customary value (Nocedal & Wright,

@@ -29,9 +29,11 @@
 use rayon::prelude::*;
 
 use super::grid::Grid;
+use super::plumbing::Method;
 use super::plumbing::{Sink, Start};
 use super::record::{NewResponse, Record};
-use super::simulator::check_dims;
+use super::response::non_finite_output;
+use super::simulator::{blame_the_input, check_dims, check_input_at};
 use super::{Input, Response, Rk4, Simulate};
 use crate::error::{Error, Result};
 use sealed::Batch;
@@ -181,6 +183,8 @@ pub(crate) mod sealed {
 
     /// The part of a batch shared by its variants.
     pub struct Batch<'a, S, V, X> {
+        /// the integrator (its run checks: the step against RK4's stability region)
+        pub(crate) sim: Rk4,
         pub(crate) systems: &'a [S],
         pub(crate) inputs: V,
         pub(crate) x0: X,
@@ -210,8 +214,13 @@ pub(crate) mod sealed {
                 (Some(u), Some(x)) => (u, x),
                 _ => unreachable!("counts checked"),
             };
-            let dims = self.systems[i].dims();
+            let system = &self.systems[i];
+            let dims = system.dims();
+            // the checks of a single run (Simulator::run), so a variant fails as it would alone
             check_dims(dims.n, dims.m, input.n_inputs(), x0)?;
+            input.check()?;
+            check_input_at(input, dims.m, 0.0)?;
+            Method::<S>::check_run(&self.sim, system, grid, x0, input)?;
             Ok(Start { input, x0, grid })
         }
 
@@ -260,7 +269,10 @@ pub(crate) mod sealed {
                     .collect();
                 let mut out = vec![Ok(()); run];
                 S::run_rk4_group(&systems, &group, &mut sinks[k..k + run], &mut out);
-                status.extend(out);
+                // a variant that diverged through its input blames the input, as a single run
+                status.extend(out.into_iter().zip(&group).map(|(r, st)| {
+                    r.map_err(|e| blame_the_input(e, st.input, st.input.n_inputs(), st.grid))
+                }));
                 k += run;
             }
             status
@@ -395,11 +407,13 @@ impl<R: Send, F: Fn(&Response) -> R + Sync> sealed::BatchDestination for Summary
     }
 }
 
-/// The sink of one variant of a streamed batch.
+/// The sink of one variant of a streamed batch; it notes the first output sample that is not
+/// finite (the variant then ends with an error, as a single streamed run).
 struct Variant<'a, F> {
     i: usize,
     every: usize,
     f: &'a F,
+    bad: Option<(usize, f64, f64)>,
 }
 
 impl<F: Fn(usize, f64, &[f64], &[f64])> Sink for Variant<'_, F> {
@@ -408,6 +422,11 @@ impl<F: Fn(usize, f64, &[f64], &[f64])> Sink for Variant<'_, F> {
     }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
+        if self.bad.is_none()
+            && let Some(i) = y.iter().position(|v| !v.is_finite())
+        {
+            self.bad = Some((i, t, y[i]));
+        }
         (self.f)(self.i, t, x, y)
     }
 }
@@ -425,9 +444,18 @@ impl<F: Fn(usize, f64, &[f64], &[f64]) + Sync> sealed::BatchDestination for Stre
                     i,
                     every: b.every,
                     f,
+                    bad: None,
                 })
                 .collect();
-            b.run_chunk(first, &mut sinks)
+            let status = b.run_chunk(first, &mut sinks);
+            status
+                .into_iter()
+                .zip(&sinks)
+                .map(|(s, v)| match (s, v.bad) {
+                    (Ok(()), Some((i, t, y))) => Err(non_finite_output(i, t, y)),
+                    (s, _) => s,
+                })
+                .collect()
         })
     }
 }
@@ -477,6 +505,7 @@ impl Rk4 {
     {
         let grid = record.check().and_then(|()| self.grid(0.0, t_end));
         let batch = Batch {
+            sim: *self,
             systems,
             inputs,
             x0,

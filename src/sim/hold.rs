@@ -117,6 +117,10 @@ macro_rules! hold_common {
                 }
                 self.run_continuous(system, start, sink)
             }
+            // no check_run: the hold is exact at any step, it has no stability limit
+            fn step_source(&self, system: &StateSpace, input: usize) -> Option<(StateSpace, bool)> {
+                Some((system.select_inputs(&[input]).ok()?, true))
+            }
         }
     };
 }

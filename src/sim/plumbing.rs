@@ -5,9 +5,17 @@
 //!
 //! [`Simulate`]: super::system::Simulate
 
+use std::borrow::Cow;
+
+use nalgebra::DMatrix;
+
 use super::grid::Grid;
 use super::input::Input;
 use crate::error::Result;
+use crate::ss::StateSpace;
+
+/// The matrix whose eigenvalues are a system's modes, borrowed for LTI models.
+pub type ModesMatrix<'a> = Option<Cow<'a, DMatrix<f64>>>;
 
 /// Receives the recorded samples of a run (a response being filled, or a closure).
 pub trait Sink {
@@ -100,6 +108,22 @@ pub trait RunRk4 {
     fn group_width(&self) -> usize {
         1
     }
+    /// The matrix whose eigenvalues are the system's modes at the start of a run from `x0`
+    /// under `input` (`A`; the Jacobian `∂f/∂x` at `(0, x0, u(0))`); `None` when it is not
+    /// finite.
+    fn modes_matrix<I: Input + ?Sized>(&self, x0: &[f64], input: &I) -> ModesMatrix<'_>;
+    /// True for a model that checks its step against RK4's stability region in its run (the
+    /// delay model, at its inner step); otherwise RK4 checks the step on
+    /// [`modes_matrix`](Self::modes_matrix) before the run (see [`stability`](super::stability)).
+    fn checks_own_step(&self) -> bool {
+        false
+    }
+    /// The LTI model whose dc gain is the steady state of a step on `input`, and whether its
+    /// poles are the system's (`None` for nonlinear models: no dc gain).
+    fn step_source(&self, input: usize) -> Option<(StateSpace, bool)> {
+        let _ = input;
+        None
+    }
     /// `Some(Ts)` for a discrete-time model (which runs its own recursion on the grid of its
     /// samples, whatever the integrator), `None` for a continuous one.
     fn sample_time(&self) -> Option<f64> {
@@ -156,4 +180,25 @@ pub trait Method<S: ?Sized> {
         start: Start<'_, I>,
         sink: &mut K,
     ) -> Result<()>;
+    /// Checks a run before it starts, beyond its sizes: RK4 checks its step against its
+    /// stability region (see [`stability`](super::stability)); the exact holds have no limit.
+    ///
+    /// # Errors
+    /// [`Error::UnstableStep`](crate::Error::UnstableStep).
+    fn check_run<I: Input + ?Sized>(
+        &self,
+        system: &S,
+        grid: &Grid,
+        x0: &[f64],
+        input: &I,
+    ) -> Result<()> {
+        let _ = (system, grid, x0, input);
+        Ok(())
+    }
+    /// The LTI model whose dc gain is the steady state of a step on `input`, and whether its
+    /// poles are the system's (`None` for nonlinear models: no dc gain).
+    fn step_source(&self, system: &S, input: usize) -> Option<(StateSpace, bool)> {
+        let _ = (system, input);
+        None
+    }
 }

@@ -7,6 +7,7 @@ use super::plumbing::Sink;
 use super::step_info::{StepInfo, StepInfoOptions};
 use crate::error::{Error, Result};
 use crate::format::{Digits, real};
+use crate::ss::StateSpace;
 
 /// The result of a run: times, states and outputs on the grid (or every k-th sample of it,
 /// see [`Record::every`](super::Record::every)), each signal a contiguous slice.
@@ -24,8 +25,20 @@ use crate::format::{Digits, real};
 /// assert_eq!(r.state(0).len(), 101);
 /// # Ok::<(), dynsys::Error>(())
 /// ```
-#[derive(Debug, Clone, PartialEq, Default)]
+///
+/// A step response of an LTI or delay model ([`Rk4::step_response`](super::Rk4::step_response))
+/// remembers the model it came from, so that [`step_info`](Self::step_info) takes the model's
+/// dc gain as the steady state (as python-control's and MATLAB's `stepinfo(sys)` do), not the
+/// last sample.
+///
+/// Two responses are equal (`==`) when their samples are: the model a step response
+/// remembers is where the samples came from, not part of them.
+///
+/// Deserialisation (feature `serde`) checks the lengths against the declared sizes (without
+/// overflow), that every value is finite and that the times increase.
+#[derive(Debug, Clone, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawResponse"))]
 pub struct Response {
     pub(crate) t: Vec<f64>,
     /// signal-major: state i occupies `x[i * n_samples .. (i + 1) * n_samples]`
@@ -34,6 +47,110 @@ pub struct Response {
     n_states: usize,
     n_outputs: usize,
     n_samples: usize,
+    /// the model whose step response this is, if it is one
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub(crate) step_of: Option<Box<StepOf>>,
+}
+
+impl PartialEq for Response {
+    fn eq(&self, other: &Response) -> bool {
+        (self.n_states, self.n_outputs, self.n_samples)
+            == (other.n_states, other.n_outputs, other.n_samples)
+            && self.t == other.t
+            && self.x == other.x
+            && self.y == other.y
+    }
+}
+
+/// The model a step response came from: its stepped input alone, the step's height, and
+/// whether its poles decide if there is a steady state.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub(crate) struct StepOf {
+    /// The model from the stepped input to the outputs (the delay-free form of a delay model:
+    /// the same dc gain).
+    pub(crate) model: StateSpace,
+    /// The height of the step.
+    pub(crate) amplitude: f64,
+    /// True when the model's poles are the response's (not for a delay model's delay-free
+    /// form): a pole off the origin with `Re p >= 0` then means there is no steady state.
+    pub(crate) check_poles: bool,
+}
+
+/// A [`Response`] as serialised, checked on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawResponse {
+    t: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    n_states: usize,
+    n_outputs: usize,
+    n_samples: usize,
+    #[serde(default)]
+    step_of: Option<Box<StepOf>>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawResponse> for Response {
+    type Error = Error;
+    fn try_from(r: RawResponse) -> Result<Response> {
+        let ns = r.n_samples;
+        crate::error::check_length("sample times of a response", r.t.len(), ns)?;
+        // the signal counts are bounded even without samples (a response of 0 samples and
+        // usize::MAX states is no response a run makes)
+        crate::limits::check_storage(
+            "signals of a response (states + outputs)",
+            r.n_states as f64 + r.n_outputs as f64,
+        )?;
+        for (what, v, k) in [("states", &r.x, r.n_states), ("outputs", &r.y, r.n_outputs)] {
+            let want = k.checked_mul(ns).ok_or_else(|| Error::TooLarge {
+                what: format!("{what} of a response ({k} signals of {ns} samples)"),
+                requested: k as f64 * ns as f64,
+                limit: usize::MAX as f64,
+            })?;
+            crate::error::check_length(
+                &format!("{what} of a response (signals × samples)"),
+                v.len(),
+                want,
+            )?;
+            crate::error::check_finite(&format!("{what} of a response"), v)?;
+        }
+        crate::error::check_finite("sample times of a response", &r.t)?;
+        if let Some(k) = r.t.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(Error::Invalid {
+                what: format!(
+                    "sample times of a response must increase: t[{k}] = {} is followed by {}",
+                    crate::error::num(r.t[k]),
+                    crate::error::num(r.t[k + 1])
+                ),
+            });
+        }
+        if let Some(s) = &r.step_of {
+            crate::error::check_length("inputs of a step response's model", s.model.n_inputs(), 1)?;
+            crate::error::check_length(
+                "outputs of a step response's model",
+                s.model.n_outputs(),
+                r.n_outputs,
+            )?;
+            if !s.amplitude.is_finite() {
+                return Err(Error::InvalidParameter {
+                    name: "step amplitude".into(),
+                    value: s.amplitude,
+                    reason: "must be finite".into(),
+                });
+            }
+        }
+        Ok(Response {
+            t: r.t,
+            x: r.x,
+            y: r.y,
+            n_states: r.n_states,
+            n_outputs: r.n_outputs,
+            n_samples: ns,
+            step_of: r.step_of,
+        })
+    }
 }
 
 /// Writes samples into the storage of a [`Response`] (its vectors' spare capacity, written
@@ -51,6 +168,8 @@ pub(crate) struct Recorder<'a> {
     ns: usize,
     j: usize,
     every: usize,
+    /// an output sample was not finite
+    bad_output: bool,
 }
 
 impl Sink for Recorder<'_> {
@@ -72,12 +191,18 @@ impl Sink for Recorder<'_> {
         for (i, v) in x.iter().enumerate() {
             self.x[i * ns + j].write(*v);
         }
+        let mut bad = false;
         for (i, v) in y.iter().enumerate() {
             self.y[i * ns + j].write(*v);
+            bad |= v.to_bits() & EXPONENT == EXPONENT;
         }
+        self.bad_output |= bad;
         self.j = j + 1;
     }
 }
+
+/// The exponent bits of an f64: all set for NaN and ±∞.
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
 
 impl<'a> Recorder<'a> {
     /// A recorder on the spare capacity of `r`'s vectors, which `record_many` has cleared and
@@ -92,6 +217,7 @@ impl<'a> Recorder<'a> {
             ns,
             j: 0,
             every,
+            bad_output: false,
         }
     }
 
@@ -111,51 +237,100 @@ impl<'a> Recorder<'a> {
     }
 }
 
+/// The error of a non-finite output `i` at time `t`.
+pub(crate) fn non_finite_output(i: usize, t: f64, value: f64) -> Error {
+    Error::NonFinite {
+        what: format!(
+            "output {i} of the run at t = {} (a non-finite input through D, or the model's \
+             outputs; a Dynamics model with more outputs than states must implement outputs)",
+            crate::error::num(t)
+        ),
+        index: i,
+        value,
+    }
+}
+
 /// States, outputs, samples and decimation of what a run records.
 pub(crate) type Sizes = (usize, usize, usize, usize);
+
+/// `v` emptied with room for `len` values, the growth tried first (an error, not an abort,
+/// when the machine cannot provide it).
+fn try_room(what: &str, v: &mut Vec<f64>, len: usize) -> Result<()> {
+    v.clear();
+    v.try_reserve_exact(len).map_err(|_| Error::TooLarge {
+        what: format!("{what} of the response (the allocation failed: not enough memory)"),
+        requested: len as f64,
+        limit: crate::limits::MAX_STORED_VALUES as f64,
+    })
+}
 
 impl Response {
     /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations,
     /// never filling what is about to be written) and runs `fill` with a recorder writing
-    /// into it. Samples a failed run did not record are NaN.
-    pub(crate) fn record_with<R>(
+    /// into it. Samples a failed run did not record are NaN. The sizes were checked against
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) first.
+    ///
+    /// # Errors
+    /// `fill`'s error; [`Error::TooLarge`] beyond the limit or when the allocation fails; [`Error::NonFinite`]
+    /// for the first output sample that is not finite.
+    pub(crate) fn record_with(
         &mut self,
         sizes: Sizes,
-        fill: impl FnOnce(&mut Recorder<'_>) -> R,
-    ) -> R {
+        fill: impl FnOnce(&mut Recorder<'_>) -> Result<()>,
+    ) -> Result<()> {
         Response::record_many(
             std::slice::from_mut(self),
             |_| sizes,
-            |recs| fill(&mut recs[0]),
+            |recs| vec![fill(&mut recs[0])],
         )
+        .pop()
+        .unwrap_or(Ok(()))
     }
 
     /// [`record_with`](Self::record_with) for several responses at once (`sizes(i)` those
-    /// of `responses[i]`, `recs[i]` writing into it).
+    /// of `responses[i]`, `recs[i]` writing into it, `fill` one result each).
     #[allow(unsafe_code)]
-    pub(crate) fn record_many<R>(
+    pub(crate) fn record_many(
         responses: &mut [Response],
         sizes: impl Fn(usize) -> Sizes,
-        fill: impl FnOnce(&mut [Recorder<'_>]) -> R,
-    ) -> R {
+        fill: impl FnOnce(&mut [Recorder<'_>]) -> Vec<Result<()>>,
+    ) -> Vec<Result<()>> {
+        let count = responses.len();
         for (i, r) in responses.iter_mut().enumerate() {
             let (n, p, ns, _) = sizes(i);
             let (nx, ny) = (n * ns, p * ns);
-            for (v, len) in [(&mut r.t, ns), (&mut r.x, nx), (&mut r.y, ny)] {
-                v.clear();
-                v.reserve_exact(len);
-            }
             // empty until filled (if `fill` panics, an empty response is left)
             (r.n_states, r.n_outputs, r.n_samples) = (n, p, 0);
+            r.step_of = None;
+            let stored = crate::limits::check_storage(
+                &format!(
+                    "values the run would store ({ns} samples of t, {n} states and {p} outputs)"
+                ),
+                ns as f64 * (1 + n + p) as f64,
+            );
+            if let Err(e) = stored {
+                return vec![Err(e); count];
+            }
+            let room = [
+                ("times", &mut r.t, ns),
+                ("states", &mut r.x, nx),
+                ("outputs", &mut r.y, ny),
+            ];
+            for (what, v, len) in room {
+                if let Err(e) = try_room(what, v, len) {
+                    return vec![Err(e); count];
+                }
+            }
         }
-        // each recorder's (n, p, ns): the lengths its slices were cut to
-        let mut one_dims = [(0, 0, 0)];
+        // each recorder's (n, p, ns, bad output): the lengths its slices were cut to
+        let mut one_dims = [(0, 0, 0, false)];
         let mut many_dims = Vec::new();
-        let out = if let [one] = responses {
+        let mut status = if let [one] = responses {
             let mut recs = [Recorder::on(one, sizes(0))];
             let out = fill(&mut recs);
             recs[0].fill_rest();
-            one_dims[0] = (recs[0].n, recs[0].p, recs[0].ns);
+            let r = &recs[0];
+            one_dims[0] = (r.n, r.p, r.ns, r.bad_output);
             out
         } else {
             let mut recs: Vec<Recorder<'_>> = (responses.iter_mut().enumerate())
@@ -165,15 +340,19 @@ impl Response {
             for rec in &mut recs {
                 rec.fill_rest();
             }
-            many_dims = recs.iter().map(|r| (r.n, r.p, r.ns)).collect();
+            many_dims = recs
+                .iter()
+                .map(|r| (r.n, r.p, r.ns, r.bad_output))
+                .collect();
             out
         };
-        let dims: &[(usize, usize, usize)] = if responses.len() == 1 {
+        let dims: &[(usize, usize, usize, bool)] = if responses.len() == 1 {
             &one_dims
         } else {
             &many_dims
         };
-        for (r, &(n, p, ns)) in responses.iter_mut().zip(dims) {
+        status.resize_with(responses.len(), || Ok(()));
+        for ((r, &(n, p, ns, bad)), st) in responses.iter_mut().zip(dims).zip(&mut status) {
             // SAFETY: the recorder made on this response by `Recorder::on` cut its slices
             // `t`, `x`, `y` to the first ns, n·ns, p·ns elements of the vectors' spare
             // capacity (the vectors were cleared, so those are elements 0..ns, 0..n·ns,
@@ -188,8 +367,29 @@ impl Response {
                 r.y.set_len(p * ns);
             }
             (r.n_states, r.n_outputs, r.n_samples) = (n, p, ns);
+            if bad && st.is_ok() {
+                *st = r.check_outputs();
+            }
         }
-        out
+        status
+    }
+
+    /// The first output sample that is not finite, as an error naming its index and time (a
+    /// NaN input through D, a NaN or overflowing user `outputs`).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for the first non-finite output sample.
+    fn check_outputs(&self) -> Result<()> {
+        let ns = self.n_samples;
+        for j in 0..ns {
+            for i in 0..self.n_outputs {
+                let v = self.y[i * ns + j];
+                if !v.is_finite() {
+                    return Err(non_finite_output(i, self.t[j], v));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Sample times.
@@ -223,11 +423,21 @@ impl Response {
         &self.y[i * self.n_samples..(i + 1) * self.n_samples]
     }
 
-    /// Step-response figures of output 0 with the default options (rise time 10–90 %,
-    /// settling band 2 %), the steady-state value taken as the last sample. See [`StepInfo`].
+    /// Step-response figures of the response's one output with the default options (rise time
+    /// 10–90 %, settling band 2 %). See [`StepInfo`].
+    ///
+    /// The steady state is the model's dc gain times the step when the response is a step
+    /// response of an LTI or delay model ([`Rk4::step_response`](super::Rk4::step_response)),
+    /// as python-control's and MATLAB's `stepinfo(sys)` take it — not the last sample, which
+    /// a run short of the settling misjudges (1/(s+1)³ to t = 10 s reports 0.9972). For any
+    /// other response (a nonlinear model, a forced response, a response read from data) it is
+    /// the last sample: figures of a bare signal.
     ///
     /// # Errors
-    /// As [`StepInfo::from_signal`]; [`Error::IndexOutOfRange`] for a response without outputs.
+    /// [`Error::Invalid`] unless the response has exactly one output (a MIMO response never
+    /// silently gives output 0's figures: name the output with
+    /// [`step_info_of`](Self::step_info_of)); otherwise as
+    /// [`step_info_with`](Self::step_info_with).
     ///
     /// ```
     /// use dynsys::prelude::*;
@@ -237,32 +447,93 @@ impl Response {
     /// let want = 100.0 * (-std::f64::consts::PI * 0.5 / 0.75f64.sqrt()).exp();
     /// assert!((info.overshoot - want).abs() < 1e-3);
     /// assert!((info.peak_time - std::f64::consts::PI / 0.75f64.sqrt()).abs() < 1e-3);
+    /// assert_eq!(info.steady_state, 1.0); // the dc gain
     /// # Ok::<(), dynsys::Error>(())
     /// ```
     pub fn step_info(&self) -> Result<StepInfo> {
+        if self.n_outputs != 1 {
+            return Err(Error::Invalid {
+                what: format!(
+                    "step_info of a response with {} outputs: say which one with \
+                     step_info_of(output) (or step_info_with)",
+                    self.n_outputs
+                ),
+            });
+        }
         self.step_info_with(0, None, &StepInfoOptions::default())
     }
 
-    /// Step-response figures of output `output`, with steady-state value `y_final` (the last
-    /// sample if `None`; pass the dc gain times the step to match python-control's
-    /// `step_info(sys)`) and the given options.
+    /// Step-response figures of output `output` with the default options; the steady state as
+    /// [`step_info`](Self::step_info) takes it.
     ///
     /// # Errors
-    /// [`Error::IndexOutOfRange`] for a bad output index; otherwise as
-    /// [`StepInfo::from_signal`].
+    /// As [`step_info_with`](Self::step_info_with).
+    pub fn step_info_of(&self, output: usize) -> Result<StepInfo> {
+        self.step_info_with(output, None, &StepInfoOptions::default())
+    }
+
+    /// The steady state of output `output` under the step, when the response is a step
+    /// response of an LTI or delay model: its dc gain times the step. `None` for a bare
+    /// signal.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] when the model has no steady state: a pole off the origin with
+    /// `Re p >= 0` (in discrete time `|z| >= 1`: it grows or oscillates for ever), or an output that integrates the step
+    /// (a dc gain of ±∞); as [`StateSpace::dc_gain`] otherwise.
+    pub fn steady_state(&self, output: usize) -> Result<Option<f64>> {
+        crate::error::check_index("output", output, self.n_outputs)?;
+        let Some(s) = &self.step_of else {
+            return Ok(None);
+        };
+        if s.check_poles
+            && let Some(p) = s.model.poles()?.into_iter().find(|p| {
+                // an integrator (s = 0, z = 1) shows in the dc gain instead
+                if s.model.is_discrete() {
+                    p.norm() >= 1.0 && (p.re != 1.0 || p.im != 0.0)
+                } else {
+                    p.re >= 0.0 && (p.re != 0.0 || p.im != 0.0)
+                }
+            })
+        {
+            return Err(Error::Invalid {
+                what: format!(
+                    "the model has no steady state: its pole {} does not decay; pass the \
+                     value the figures are to refer to to step_info_with",
+                    crate::error::complex(p)
+                ),
+            });
+        }
+        let g = s.model.dc_gain()?[(output, 0)] * s.amplitude;
+        if !g.is_finite() {
+            return Err(Error::Invalid {
+                what: format!(
+                    "output {output} has no steady state: it integrates the step (dc gain {})",
+                    crate::error::num(g)
+                ),
+            });
+        }
+        Ok(Some(g))
+    }
+
+    /// Step-response figures of output `output`, with steady-state value `y_final` (if
+    /// `None`: the model's dc gain times the step for a step response of an LTI or delay
+    /// model, see [`steady_state`](Self::steady_state); the last sample otherwise) and the
+    /// given options.
+    ///
+    /// # Errors
+    /// [`Error::IndexOutOfRange`] for a bad output index; as
+    /// [`steady_state`](Self::steady_state); otherwise as [`StepInfo::from_signal`].
     pub fn step_info_with(
         &self,
         output: usize,
         y_final: Option<f64>,
         options: &StepInfoOptions,
     ) -> Result<StepInfo> {
-        if output >= self.n_outputs {
-            return Err(Error::IndexOutOfRange {
-                what: "output".into(),
-                index: output,
-                len: self.n_outputs,
-            });
-        }
+        crate::error::check_index("output", output, self.n_outputs)?;
+        let y_final = match y_final {
+            Some(v) => Some(v),
+            None => self.steady_state(output)?,
+        };
         StepInfo::from_signal(self.times(), self.output(output), y_final, options)
     }
 

@@ -6,7 +6,7 @@ use super::grid::Grid;
 use super::input::{Input, OnInput, StepInput, Zero};
 use super::plumbing::{Dims, Method, Runner, Shape, Sink, Start};
 use super::record::{Destination, Record};
-use super::response::Response;
+use super::response::{Response, StepOf};
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
 
@@ -47,11 +47,21 @@ pub trait Simulator<S: ?Sized>: Method<S> {
     /// `Record::every(k)` every k-th sample, `.reuse(&mut r)` fills `r` and returns `()`,
     /// `.stream(f)` hands `(t, x, y)` to `f`.
     ///
+    /// Before the loop the method checks the run: [`Rk4`](super::Rk4) its step against its
+    /// stability region (see [`stability`](super::stability)) for continuous models; the exact
+    /// holds have no stability limit.
+    ///
     /// # Errors
-    /// [`Error::DimensionMismatch`] if the input or `x0` do not fit the system (checked before
-    /// the loop); [`Error::NonFinite`] for a non-finite `x0`; [`Error::Diverged`] if the state
-    /// stops being finite; [`Error::InvalidParameter`] for `Record::every(0)`; bad times as
-    /// [`Grid::new`].
+    /// [`Error::LengthMismatch`] if the input or `x0` do not fit the system (checked before
+    /// the loop); [`Error::NonFinite`] for a non-finite `x0`, for an input that is not finite
+    /// (at t = 0, or at a step that then diverged) and for an output that is not finite (a
+    /// non-finite input through D, a model's `outputs`); [`Error::IndexOutOfRange`] for an
+    /// [`OnInput`] beyond its inputs; [`Error::UnstableStep`] for an RK4 step beyond its
+    /// stability region; [`Error::TooLarge`] for more steps than
+    /// [`MAX_STEPS`](crate::limits::MAX_STEPS) or more values to store than
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES); [`Error::Diverged`] if the
+    /// state stops being finite; [`Error::InvalidParameter`] for `Record::every(0)`; bad times
+    /// as [`Grid::new`].
     fn run<I, D>(
         &self,
         system: &S,
@@ -66,22 +76,28 @@ pub trait Simulator<S: ?Sized>: Method<S> {
     {
         let Dims { n, m, p } = self.dims(system);
         check_dims(n, m, input.n_inputs(), x0)?;
+        input.check()?;
+        record.check()?;
         let grid = self.grid(system, t_end)?;
+        check_input_at(input, m, 0.0)?;
+        self.check_run(system, &grid, x0, input)?;
         let shape = Shape {
             n_states: n,
             n_outputs: p,
             grid,
         };
-        record.receive(
-            shape,
-            Job {
-                method: self,
-                system,
-                input,
-                x0,
-                grid,
-            },
-        )
+        record
+            .receive(
+                shape,
+                Job {
+                    method: self,
+                    system,
+                    input,
+                    x0,
+                    grid,
+                },
+            )
+            .map_err(|e| blame_the_input(e, input, m, &grid))
     }
 
     /// The response to `input` from `x0`, every sample kept (python-control's
@@ -100,7 +116,8 @@ pub trait Simulator<S: ?Sized>: Method<S> {
     }
 
     /// Unit-step response on input `input` from rest (python-control's `step_response` for
-    /// one input).
+    /// one input). For an LTI or delay model the response remembers the model, so that
+    /// [`Response::step_info`] takes its dc gain as the steady state.
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for a bad input index; otherwise as [`run`](Self::run).
@@ -112,7 +129,15 @@ pub trait Simulator<S: ?Sized>: Method<S> {
             index: input,
             n: m,
         };
-        self.forced_response(system, &u, &vec![0.0; n], t_end)
+        let mut r = self.forced_response(system, &u, &vec![0.0; n], t_end)?;
+        r.step_of = self.step_source(system, input).map(|(model, check_poles)| {
+            Box::new(StepOf {
+                model,
+                amplitude: 1.0,
+                check_poles,
+            })
+        });
+        Ok(r)
     }
 
     /// Free response from the initial state `x0` (python-control's `initial_response`).
@@ -196,18 +221,60 @@ pub(crate) fn check_input_index(input: usize, m: usize) -> Result<()> {
 /// inputs, and that `x0` is finite.
 pub(crate) fn check_dims(n: usize, m: usize, input_len: usize, x0: &[f64]) -> Result<()> {
     if input_len != m {
-        return Err(Error::DimensionMismatch {
+        return Err(Error::LengthMismatch {
             what: "input signal (values per time must equal the model's inputs)".into(),
-            expected: (m, 1),
-            found: (input_len, 1),
+            expected: m,
+            found: input_len,
         });
     }
     if x0.len() != n {
-        return Err(Error::DimensionMismatch {
+        return Err(Error::LengthMismatch {
             what: "initial state x0 (length must equal the model's states)".into(),
-            expected: (n, 1),
-            found: (x0.len(), 1),
+            expected: n,
+            found: x0.len(),
         });
     }
     crate::error::check_finite("initial state x0", x0)
+}
+
+/// Checks that the input is finite at `t`.
+pub(crate) fn check_input_at<I: Input + ?Sized>(input: &I, m: usize, t: f64) -> Result<()> {
+    let mut u = [0.0; 8];
+    let mut heap;
+    let u: &mut [f64] = if m <= u.len() {
+        &mut u[..m]
+    } else {
+        heap = vec![0.0; m];
+        &mut heap
+    };
+    input.eval(t, u);
+    match u.iter().position(|v| !v.is_finite()) {
+        Some(j) => Err(Error::NonFinite {
+            what: format!("input signal at t = {} (input {j})", crate::error::num(t)),
+            index: j,
+            value: u[j],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A run that diverged because its input stopped being finite says so: the input is sampled
+/// again at the times of the step that diverged.
+pub(crate) fn blame_the_input<I: Input + ?Sized>(
+    e: Error,
+    input: &I,
+    m: usize,
+    grid: &Grid,
+) -> Error {
+    if let Error::Diverged { step, .. } = e
+        && step > 0
+    {
+        let (t0, t1) = (grid.time(step - 1), grid.time(step));
+        for t in [t0, 0.5 * (t0 + t1), t1] {
+            if let Err(blame) = check_input_at(input, m, t) {
+                return blame;
+            }
+        }
+    }
+    e
 }

@@ -179,7 +179,7 @@ fn lqr_of_the_chapter_models_stabilises_them() {
             dmatrix![0.0],
         )
         .unwrap();
-        for w in logspace(-2.0, 3.0, 60) {
+        for w in logspace(-2.0, 3.0, 60).unwrap() {
             let l = loop_tf.eval(Complex64::new(0.0, w))[(0, 0)];
             assert!(
                 (1.0 + l).norm() >= 1.0 - 1e-10,

@@ -166,7 +166,7 @@ fn automatic_grid_resolves_a_lightly_damped_pair() {
             .map(|&w| g.eval(Complex64::new(0.0, w)).norm())
             .fold(0.0, f64::max)
     };
-    let python_control = dynsys::analysis::logspace(-1.0, 1.0, 1000);
+    let python_control = dynsys::analysis::logspace(-1.0, 1.0, 1000).unwrap();
     assert!(best(&python_control) < peak / 5.0);
     let ours = frequency_grid(&g).unwrap();
     assert_eq!((ours[0], *ours.last().unwrap()), (0.1, 10.0));

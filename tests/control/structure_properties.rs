@@ -87,7 +87,7 @@ proptest! {
         let r = r.min(n - 1);
         let red = balred(&g, r, Reduction::Truncate).unwrap();
         prop_assert_eq!(red.system.n_states(), r);
-        let w = logspace(-3.0, 3.0, 120);
+        let w = logspace(-3.0, 3.0, 120).unwrap();
         let (gf, rf) = (g.freq_response(&w), red.system.freq_response(&w));
         let err = gf.iter().zip(&rf).map(|(x, y)| (x[(0, 0)] - y[(0, 0)]).norm()).fold(0.0f64, f64::max);
         prop_assert!(err <= red.error_bound * (1.0 + 1e-8) + 1e-13, "{err:e} > {:e}", red.error_bound);

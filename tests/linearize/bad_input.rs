@@ -22,9 +22,9 @@ fn wrong_lengths_of_the_operating_point() {
     assert!(
         matches!(
             e,
-            Error::DimensionMismatch {
-                expected: (3, 1),
-                found: (2, 1),
+            Error::LengthMismatch {
+                expected: 3,
+                found: 2,
                 ..
             }
         ),
@@ -34,9 +34,9 @@ fn wrong_lengths_of_the_operating_point() {
     let e = linearize(&ball, &[0.01, 0.0, 0.07], &[]).unwrap_err();
     assert!(matches!(
         e,
-        Error::DimensionMismatch {
-            expected: (1, 1),
-            found: (0, 1),
+        Error::LengthMismatch {
+            expected: 1,
+            found: 0,
             ..
         }
     ));
@@ -80,15 +80,18 @@ fn non_finite_jacobian_at_the_kink_names_the_entry() {
     // |x1| written as sqrt(x1²): the derivative is 0/0 at x1 = 0
     let e = linearize(&SaturationSqrt { k: 2.0 }, &[0.0, 0.0], &[]).unwrap_err();
     match &e {
-        Error::NonFinite { what, index, value } => {
-            assert!(
-                what.contains("A*") && what.contains("row 1, column 0"),
-                "{what}"
-            );
-            assert_eq!(*index, 2);
+        Error::NonFiniteEntry {
+            what,
+            row,
+            column,
+            value,
+        } => {
+            assert!(what.contains("A*"), "{what}");
+            assert!(e.to_string().contains("entry (1, 0)"), "{e}");
+            assert_eq!((*row, *column), (1, 0));
             assert!(value.is_nan());
         }
-        other => panic!("expected NonFinite, got {other}"),
+        other => panic!("expected NonFiniteEntry, got {other}"),
     }
     // a step away from the kink it is fine
     assert!(linearize(&SaturationSqrt { k: 2.0 }, &[1e-3, 0.0], &[]).is_ok());
@@ -159,7 +162,7 @@ fn bad_time_varying_models() {
     ));
     assert!(matches!(
         Ltv::new(vec![0.0], a.clone(), b.clone(), c.clone(), d.clone()),
-        Err(Error::DimensionMismatch { .. })
+        Err(Error::LengthMismatch { .. })
     ));
     let wrong = vec![dmatrix![0.0], dmatrix![0.0, 1.0; 2.0, 3.0]];
     let e = Ltv::new(vec![0.0, 1.0], wrong, b.clone(), c.clone(), d.clone()).unwrap_err();
@@ -167,7 +170,7 @@ fn bad_time_varying_models() {
     let nan = vec![dmatrix![0.0], dmatrix![f64::NAN]];
     assert!(matches!(
         Ltv::new(vec![0.0, 1.0], nan, b.clone(), c.clone(), d.clone()),
-        Err(Error::NonFinite { .. })
+        Err(Error::NonFiniteEntry { .. })
     ));
     let ltv = Ltv::new(vec![0.0, 1.0], a, b, c, d).unwrap();
     assert!(matches!(ltv.at(1.5), Err(Error::InvalidParameter { .. })));
@@ -236,7 +239,7 @@ fn bad_step_and_comparison_arguments() {
         &mut work,
     )
     .unwrap_err();
-    assert!(matches!(e, Error::DimensionMismatch { .. }));
+    assert!(matches!(e, Error::LengthMismatch { .. }));
     let e = Rk4::step(
         &InverseSquareSystem,
         0.0,
@@ -341,4 +344,33 @@ impl Dynamics for Reciprocal {
     fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
         dx[0] = x[0].recip();
     }
+}
+
+/// `equilibrium` of x' = 1/x returned `Ok(x = 4.4e12)`: |f| = 2.3e-13 passed the absolute
+/// tolerance while every Newton step doubled x. No root: an error saying so.
+#[test]
+fn a_point_where_f_only_becomes_small_is_no_equilibrium() {
+    use dynsys::linearize::{Unknown, equilibrium};
+    let e = equilibrium(&Reciprocal, &[1.0], &[], &[Unknown::State(0)]).unwrap_err();
+    assert!(matches!(e, Error::NotConverged { .. }), "{e}");
+    assert!(e.to_string().contains("no equilibrium"), "{e}");
+    // a true root is still found, to rounding: x' = 1e6 (x − 2) scaled up, f of order 1e6
+    struct Big;
+    impl Dynamics for Big {
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn n_inputs(&self) -> usize {
+            0
+        }
+        fn derivatives<T: Scalar>(&self, _t: f64, x: &[T], _u: &[T], dx: &mut [T]) {
+            dx[0] = (x[0] * x[0] - T::from(4.0)) * T::from(1e6);
+        }
+    }
+    let eq = equilibrium(&Big, &[100.0], &[], &[Unknown::State(0)]).unwrap();
+    assert!(
+        (eq.state[0] - 2.0).abs() <= 4.0 * f64::EPSILON,
+        "{}",
+        eq.state[0]
+    );
 }

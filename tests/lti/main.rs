@@ -11,5 +11,7 @@ mod common {
 mod bad_input;
 mod chapter;
 mod display;
+mod hostile;
 mod properties;
 mod reference;
+mod serde_hostile;
