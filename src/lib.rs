@@ -84,7 +84,7 @@
 //! # Ok::<(), dynsys::Error>(())
 //! ```
 #![deny(missing_docs)]
-#![deny(unsafe_code)] // one exception, with its proof: sim/response.rs (`Response::record_with`)
+#![forbid(unsafe_code)]
 
 // in the order the files build on each other (no file imports one above it):
 // format <- error <- limits <- linalg <- poly <- lti <- tf, ss <- conversions <- interconnect

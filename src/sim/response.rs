@@ -1,7 +1,6 @@
 //! [`Response`]: the samples of a run, each signal a contiguous slice.
 
 use std::io::Write;
-use std::mem::MaybeUninit;
 
 use super::plumbing::Sink;
 use super::step_info::{StepInfo, StepInfoOptions};
@@ -153,16 +152,13 @@ impl TryFrom<RawResponse> for Response {
     }
 }
 
-/// Writes samples into the storage of a [`Response`] (its vectors' spare capacity, written
-/// once: never filled first). Holds the buffers as slices (not the response) so the compiler
-/// can keep their addresses in registers inside the loop.
-///
-/// Invariant: samples `0..j` are written in full — `t[k]`, `x[i·ns + k]` for every `i < n`
-/// and `y[i·ns + k]` for every `i < p` — for each `k < j`.
+/// Writes samples into the storage of a [`Response`], sized beforehand without filling what
+/// the run writes (see [`Response::record_many`]). Holds the buffers as slices (not the
+/// response) so the compiler can keep their addresses in registers inside the loop.
 pub(crate) struct Recorder<'a> {
-    t: &'a mut [MaybeUninit<f64>],
-    x: &'a mut [MaybeUninit<f64>],
-    y: &'a mut [MaybeUninit<f64>],
+    t: &'a mut [f64],
+    x: &'a mut [f64],
+    y: &'a mut [f64],
     n: usize,
     p: usize,
     ns: usize,
@@ -183,17 +179,17 @@ impl Sink for Recorder<'_> {
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
         let (j, ns) = (self.j, self.ns);
         // cannot happen (a run records exactly n_samples samples of n states and p
-        // outputs), but the invariant must not depend on the caller
+        // outputs); the lengths known here let the compiler drop checks in the writes
         if j >= ns || x.len() != self.n || y.len() != self.p {
             return;
         }
-        self.t[j].write(t);
+        self.t[j] = t;
         for (i, v) in x.iter().enumerate() {
-            self.x[i * ns + j].write(*v);
+            self.x[i * ns + j] = *v;
         }
         let mut bad = false;
         for (i, v) in y.iter().enumerate() {
-            self.y[i * ns + j].write(*v);
+            self.y[i * ns + j] = *v;
             bad |= v.to_bits() & EXPONENT == EXPONENT;
         }
         self.bad_output |= bad;
@@ -205,13 +201,12 @@ impl Sink for Recorder<'_> {
 const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
 
 impl<'a> Recorder<'a> {
-    /// A recorder on the spare capacity of `r`'s vectors, which `record_many` has cleared and
-    /// reserved for the sizes.
+    /// A recorder on `r`'s vectors, which `record_many` has sized for `sizes`.
     fn on(r: &'a mut Response, (n, p, ns, every): Sizes) -> Recorder<'a> {
         Recorder {
-            t: &mut r.t.spare_capacity_mut()[..ns],
-            x: &mut r.x.spare_capacity_mut()[..n * ns],
-            y: &mut r.y.spare_capacity_mut()[..p * ns],
+            t: &mut r.t[..ns],
+            x: &mut r.x[..n * ns],
+            y: &mut r.y[..p * ns],
             n,
             p,
             ns,
@@ -223,15 +218,13 @@ impl<'a> Recorder<'a> {
 
     /// Writes NaN into the samples `j..ns` a run did not record (it failed).
     fn fill_rest(&mut self) {
-        let ns = self.ns;
-        for k in self.j..ns {
-            self.t[k].write(f64::NAN);
-            for i in 0..self.n {
-                self.x[i * ns + k].write(f64::NAN);
-            }
-            for i in 0..self.p {
-                self.y[i * ns + k].write(f64::NAN);
-            }
+        let (ns, j) = (self.ns, self.j);
+        self.t[j..].fill(f64::NAN);
+        for i in 0..self.n {
+            self.x[i * ns + j..(i + 1) * ns].fill(f64::NAN);
+        }
+        for i in 0..self.p {
+            self.y[i * ns + j..(i + 1) * ns].fill(f64::NAN);
         }
         self.j = ns;
     }
@@ -253,20 +246,33 @@ pub(crate) fn non_finite_output(i: usize, t: f64, value: f64) -> Error {
 /// States, outputs, samples and decimation of what a run records.
 pub(crate) type Sizes = (usize, usize, usize, usize);
 
-/// `v` emptied with room for `len` values, the growth tried first (an error, not an abort,
-/// when the machine cannot provide it).
-fn try_room(what: &str, v: &mut Vec<f64>, len: usize) -> Result<()> {
-    v.clear();
-    v.try_reserve_exact(len).map_err(|_| Error::TooLarge {
-        what: format!("{what} of the response (the allocation failed: not enough memory)"),
-        requested: len as f64,
-        limit: crate::limits::MAX_STORED_VALUES as f64,
-    })
+/// `v` with `len` values, none of them written twice by sizing and the run: kept values are
+/// overwritten by the run; new storage comes zeroed from the allocator (`vec![0.0; len]`:
+/// `calloc`, whose large blocks are fresh pages the system zeroes anyway — nothing written
+/// before the run writes it), the allocation tried first so that a failure is an error, not an
+/// abort. Only a vector that shrank within its capacity and grows back is filled first.
+fn size_for_run(what: &str, v: &mut Vec<f64>, len: usize) -> Result<()> {
+    if len <= v.len() {
+        v.truncate(len);
+    } else if len <= v.capacity() {
+        v.resize(len, 0.0);
+    } else {
+        *v = Vec::new();
+        let mut probe: Vec<f64> = Vec::new();
+        probe.try_reserve_exact(len).map_err(|_| Error::TooLarge {
+            what: format!("{what} of the response (the allocation failed: not enough memory)"),
+            requested: len as f64,
+            limit: crate::limits::MAX_STORED_VALUES as f64,
+        })?;
+        drop(probe);
+        *v = vec![0.0; len];
+    }
+    Ok(())
 }
 
 impl Response {
     /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations,
-    /// never filling what is about to be written) and runs `fill` with a recorder writing
+    /// never writing twice what the run writes: see [`size_for_run`]) and runs `fill` with a recorder writing
     /// into it. Samples a failed run did not record are NaN. The sizes were checked against
     /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) first.
     ///
@@ -289,7 +295,6 @@ impl Response {
 
     /// [`record_with`](Self::record_with) for several responses at once (`sizes(i)` those
     /// of `responses[i]`, `recs[i]` writing into it, `fill` one result each).
-    #[allow(unsafe_code)]
     pub(crate) fn record_many(
         responses: &mut [Response],
         sizes: impl Fn(usize) -> Sizes,
@@ -299,7 +304,7 @@ impl Response {
         for (i, r) in responses.iter_mut().enumerate() {
             let (n, p, ns, _) = sizes(i);
             let (nx, ny) = (n * ns, p * ns);
-            // empty until filled (if `fill` panics, an empty response is left)
+            // no samples until filled (if `fill` panics, no samples are left)
             (r.n_states, r.n_outputs, r.n_samples) = (n, p, 0);
             r.step_of = None;
             let stored = crate::limits::check_storage(
@@ -317,20 +322,19 @@ impl Response {
                 ("outputs", &mut r.y, ny),
             ];
             for (what, v, len) in room {
-                if let Err(e) = try_room(what, v, len) {
+                if let Err(e) = size_for_run(what, v, len) {
                     return vec![Err(e); count];
                 }
             }
         }
-        // each recorder's (n, p, ns, bad output): the lengths its slices were cut to
-        let mut one_dims = [(0, 0, 0, false)];
-        let mut many_dims = Vec::new();
+        // whether each recorder saw a non-finite output
+        let mut one_bad = [false];
+        let mut many_bad = Vec::new();
         let mut status = if let [one] = responses {
             let mut recs = [Recorder::on(one, sizes(0))];
             let out = fill(&mut recs);
             recs[0].fill_rest();
-            let r = &recs[0];
-            one_dims[0] = (r.n, r.p, r.ns, r.bad_output);
+            one_bad[0] = recs[0].bad_output;
             out
         } else {
             let mut recs: Vec<Recorder<'_>> = (responses.iter_mut().enumerate())
@@ -340,33 +344,13 @@ impl Response {
             for rec in &mut recs {
                 rec.fill_rest();
             }
-            many_dims = recs
-                .iter()
-                .map(|r| (r.n, r.p, r.ns, r.bad_output))
-                .collect();
+            many_bad = recs.iter().map(|r| r.bad_output).collect();
             out
         };
-        let dims: &[(usize, usize, usize, bool)] = if responses.len() == 1 {
-            &one_dims
-        } else {
-            &many_dims
-        };
-        status.resize_with(responses.len(), || Ok(()));
-        for ((r, &(n, p, ns, bad)), st) in responses.iter_mut().zip(dims).zip(&mut status) {
-            // SAFETY: the recorder made on this response by `Recorder::on` cut its slices
-            // `t`, `x`, `y` to the first ns, n·ns, p·ns elements of the vectors' spare
-            // capacity (the vectors were cleared, so those are elements 0..ns, 0..n·ns,
-            // 0..p·ns, all within capacity: slicing checked it), and every element of them
-            // is initialised: samples 0..j were written in full (the recorder's invariant) and
-            // `fill_rest` wrote samples j..ns, that is every `t[k]` (k < ns), `x[i·ns + k]`
-            // (i < n) and `y[i·ns + k]` (i < p). The recorders (the only borrows of the spare
-            // capacity) are dead here.
-            unsafe {
-                r.t.set_len(ns);
-                r.x.set_len(n * ns);
-                r.y.set_len(p * ns);
-            }
-            (r.n_states, r.n_outputs, r.n_samples) = (n, p, ns);
+        let bad: &[bool] = if count == 1 { &one_bad } else { &many_bad };
+        status.resize_with(count, || Ok(()));
+        for (i, ((r, &bad), st)) in responses.iter_mut().zip(bad).zip(&mut status).enumerate() {
+            r.n_samples = sizes(i).2;
             if bad && st.is_ok() {
                 *st = r.check_outputs();
             }
