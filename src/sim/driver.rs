@@ -279,6 +279,11 @@ pub(crate) fn drive_lanes<K: Stepper, I: Input + ?Sized, S: Sink>(
     sink: &mut S,
     status: &mut [Result<()>],
 ) {
+    if !K::ABSORBING && !K::HOLDS && status.len() == 1 {
+        // nothing to plan (no held segments, a check every step): the plain loop
+        status[0] = drive_each_step(stepper, input, grid, sink);
+        return;
+    }
     let (n, dt) = (grid.n_steps, grid.dt());
     stepper.begin(input, grid.t0);
     stepper.record(sink, grid.t0);
@@ -351,4 +356,44 @@ pub(crate) fn drive_lanes<K: Stepper, I: Input + ?Sized, S: Sink>(
             k = end;
         }
     }
+}
+
+/// The plain loop of a single run of a stepper that is neither absorbing nor holds inputs
+/// (nonlinear models, the delay model): every step checked, then recorded on schedule — what
+/// [`drive_lanes`] does for such a stepper, without its segments and replays (measured: 164
+/// instead of 217 instructions a step for the maglev, callgrind).
+#[inline(always)]
+fn drive_each_step<K: Stepper, I: Input + ?Sized, S: Sink>(
+    stepper: &mut K,
+    input: &I,
+    grid: &Grid,
+    sink: &mut S,
+) -> Result<()> {
+    let (t0, n_steps, dt) = (grid.t0, grid.n_steps, grid.dt());
+    stepper.begin(input, t0);
+    stepper.record(sink, t0);
+    let every = sink.every().max(1);
+    let mut countdown = every;
+    for k in 0..n_steps {
+        let t = t0 + k as f64 * dt;
+        let t1 = if k + 1 == n_steps {
+            grid.t_end
+        } else {
+            t0 + (k + 1) as f64 * dt
+        };
+        stepper.advance(input, t, t + 0.5 * dt, t1, dt);
+        if let Some(state) = stepper.first_non_finite() {
+            return Err(Error::Diverged {
+                time: t1,
+                step: k + 1,
+                state,
+            });
+        }
+        countdown -= 1;
+        if countdown == 0 || k + 1 == n_steps {
+            stepper.record(sink, t1);
+            countdown = every;
+        }
+    }
+    Ok(())
 }

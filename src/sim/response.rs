@@ -164,8 +164,6 @@ pub(crate) struct Recorder<'a> {
     ns: usize,
     j: usize,
     every: usize,
-    /// an output sample was not finite
-    bad_output: bool,
 }
 
 impl Sink for Recorder<'_> {
@@ -178,27 +176,19 @@ impl Sink for Recorder<'_> {
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
         let (j, ns) = (self.j, self.ns);
-        // cannot happen (a run records exactly n_samples samples of n states and p
-        // outputs); the lengths known here let the compiler drop checks in the writes
-        if j >= ns || x.len() != self.n || y.len() != self.p {
-            return;
+        if j >= ns {
+            return; // cannot happen: a run records exactly n_samples samples
         }
         self.t[j] = t;
         for (i, v) in x.iter().enumerate() {
             self.x[i * ns + j] = *v;
         }
-        let mut bad = false;
         for (i, v) in y.iter().enumerate() {
             self.y[i * ns + j] = *v;
-            bad |= v.to_bits() & EXPONENT == EXPONENT;
         }
-        self.bad_output |= bad;
         self.j = j + 1;
     }
 }
-
-/// The exponent bits of an f64: all set for NaN and ±∞.
-const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
 
 impl<'a> Recorder<'a> {
     /// A recorder on `r`'s vectors, which `record_many` has sized for `sizes`.
@@ -212,7 +202,6 @@ impl<'a> Recorder<'a> {
             ns,
             j: 0,
             every,
-            bad_output: false,
         }
     }
 
@@ -228,6 +217,21 @@ impl<'a> Recorder<'a> {
         }
         self.j = ns;
     }
+}
+
+/// Whether every value is finite: `v · 0` is `±0` for a finite `v` and NaN for ±∞ and NaN,
+/// summed in eight independent lanes (whole vector registers: about half an instruction a
+/// value, where a test per value with its branch costs several).
+fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = v.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += x * 0.0;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+    acc.iter().sum::<f64>() + rest == 0.0
 }
 
 /// The error of a non-finite output `i` at time `t`.
@@ -284,13 +288,34 @@ impl Response {
         sizes: Sizes,
         fill: impl FnOnce(&mut Recorder<'_>) -> Result<()>,
     ) -> Result<()> {
-        Response::record_many(
-            std::slice::from_mut(self),
-            |_| sizes,
-            |recs| vec![fill(&mut recs[0])],
-        )
-        .pop()
-        .unwrap_or(Ok(()))
+        self.prepare(sizes)?;
+        // the recorder a local of this function (not in an array handed to a closure, as in
+        // record_many), so the compiler keeps its fields in registers in the stepping loop
+        let mut rec = Recorder::on(self, sizes);
+        let status = fill(&mut rec);
+        rec.fill_rest();
+        self.n_samples = sizes.2;
+        status?;
+        self.check_outputs()
+    }
+
+    /// Sizes the storage of a run recording `sizes` (see [`size_for_run`]), no samples until
+    /// the run is done.
+    ///
+    /// # Errors
+    /// [`Error::TooLarge`] beyond [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) or
+    /// when the allocation fails.
+    fn prepare(&mut self, (n, p, ns, _): Sizes) -> Result<()> {
+        // no samples until filled (if the run panics, no samples are left)
+        (self.n_states, self.n_outputs, self.n_samples) = (n, p, 0);
+        self.step_of = None;
+        crate::limits::check_storage(
+            &format!("values the run would store ({ns} samples of t, {n} states and {p} outputs)"),
+            ns as f64 * (1 + n + p) as f64,
+        )?;
+        size_for_run("times", &mut self.t, ns)?;
+        size_for_run("states", &mut self.x, n * ns)?;
+        size_for_run("outputs", &mut self.y, p * ns)
     }
 
     /// [`record_with`](Self::record_with) for several responses at once (`sizes(i)` those
@@ -302,39 +327,14 @@ impl Response {
     ) -> Vec<Result<()>> {
         let count = responses.len();
         for (i, r) in responses.iter_mut().enumerate() {
-            let (n, p, ns, _) = sizes(i);
-            let (nx, ny) = (n * ns, p * ns);
-            // no samples until filled (if `fill` panics, no samples are left)
-            (r.n_states, r.n_outputs, r.n_samples) = (n, p, 0);
-            r.step_of = None;
-            let stored = crate::limits::check_storage(
-                &format!(
-                    "values the run would store ({ns} samples of t, {n} states and {p} outputs)"
-                ),
-                ns as f64 * (1 + n + p) as f64,
-            );
-            if let Err(e) = stored {
+            if let Err(e) = r.prepare(sizes(i)) {
                 return vec![Err(e); count];
             }
-            let room = [
-                ("times", &mut r.t, ns),
-                ("states", &mut r.x, nx),
-                ("outputs", &mut r.y, ny),
-            ];
-            for (what, v, len) in room {
-                if let Err(e) = size_for_run(what, v, len) {
-                    return vec![Err(e); count];
-                }
-            }
         }
-        // whether each recorder saw a non-finite output
-        let mut one_bad = [false];
-        let mut many_bad = Vec::new();
         let mut status = if let [one] = responses {
             let mut recs = [Recorder::on(one, sizes(0))];
             let out = fill(&mut recs);
             recs[0].fill_rest();
-            one_bad[0] = recs[0].bad_output;
             out
         } else {
             let mut recs: Vec<Recorder<'_>> = (responses.iter_mut().enumerate())
@@ -344,14 +344,12 @@ impl Response {
             for rec in &mut recs {
                 rec.fill_rest();
             }
-            many_bad = recs.iter().map(|r| r.bad_output).collect();
             out
         };
-        let bad: &[bool] = if count == 1 { &one_bad } else { &many_bad };
         status.resize_with(count, || Ok(()));
-        for (i, ((r, &bad), st)) in responses.iter_mut().zip(bad).zip(&mut status).enumerate() {
+        for (i, (r, st)) in responses.iter_mut().zip(&mut status).enumerate() {
             r.n_samples = sizes(i).2;
-            if bad && st.is_ok() {
+            if st.is_ok() {
                 *st = r.check_outputs();
             }
         }
@@ -359,11 +357,16 @@ impl Response {
     }
 
     /// The first output sample that is not finite, as an error naming its index and time (a
-    /// NaN input through D, a NaN or overflowing user `outputs`).
+    /// NaN input through D, a NaN or overflowing user `outputs`). One pass over the outputs
+    /// after the run, branch-free while they are finite (it vectorises), instead of a test in
+    /// every recorded sample; the exact sample is then found in the stored values.
     ///
     /// # Errors
     /// [`Error::NonFinite`] for the first non-finite output sample.
     fn check_outputs(&self) -> Result<()> {
+        if all_finite(&self.y) {
+            return Ok(());
+        }
         let ns = self.n_samples;
         for j in 0..ns {
             for i in 0..self.n_outputs {
