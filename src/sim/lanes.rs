@@ -341,6 +341,82 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         self.du = du;
     }
 
+    /// Every lane's `u(t)` of a model with one input.
+    #[inline(always)]
+    fn sample_one<I: Input + ?Sized>(&self, input: &I, t: f64) -> [f64; L] {
+        std::array::from_fn(|l| {
+            let mut u = [0.0];
+            self.sampler.eval(l, input, t, &mut u);
+            u[0]
+        })
+    }
+
+    /// [`run_steps`](Stepper::run_steps) of general (not held) steps of a model with one
+    /// input: the samples and the input columns in local variables of sizes the compiler
+    /// knows (the general loop keeps them in vectors of any length: 570 instead of 350
+    /// instructions a step for the dc motor under a sine, callgrind). The same operations in
+    /// the same order as [`general_step`](Self::general_step) and
+    /// [`record_general`](Self::record_general) with `m = 1`, so the same numbers.
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn smooth_one_input<I: Input + ?Sized, K: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        mut rec: Option<(&mut Schedule, &mut K)>,
+        mut check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool {
+        let mut st = self.st;
+        let mut xlo = st.xlo;
+        let (n0, n1, n2) = (self.n0[0], self.n1[0], self.n2[0]);
+        let mut u0 = self.u0[0];
+        let mut du = std::mem::take(&mut self.du);
+        for j in k..end {
+            let (_, tm, t1) = times(grid, dt, j);
+            let um = self.sample_one(input, tm);
+            let u1 = self.sample_one(input, t1);
+            let g = add(&add(&scale(&n0, &u0), &scale(&n1, &um)), &scale(&n2, &u1));
+            xlo = kernel(&self.p, &xlo, &add(&g, &st.q));
+            u0 = u1;
+            st.steps += 1;
+            if st.any_resting || st.steps == st.next_fold {
+                st.xlo = xlo;
+                bookkeeping(&self.p, &self.g, &mut st);
+                xlo = st.xlo;
+            }
+            if let Some((status, live)) = check.as_mut()
+                && any_bad(&self.live, &st.xhi, &xlo)
+            {
+                // the slow path: everything back into `self` for the driver
+                st.xlo = xlo;
+                self.st = st;
+                self.u0[0] = u0;
+                self.du = std::mem::take(&mut du);
+                if fail_now(self, grid, status, live, j) && **live == 0 {
+                    return true;
+                }
+                du = std::mem::take(&mut self.du);
+            }
+            if let Some((schedule, sink)) = rec.as_mut()
+                && j + 1 == schedule.next
+            {
+                st.xlo = xlo;
+                for (dr, d) in du.iter_mut().zip(&self.d) {
+                    *dr = std::array::from_fn(|l| d[l] * u0[l]);
+                }
+                self.record_from(&st, &du, *sink, t1);
+                schedule.advance();
+            }
+        }
+        st.xlo = xlo;
+        self.st = st;
+        self.u0[0] = u0;
+        self.du = du;
+        false
+    }
+
     /// One lane's state, materialised into `out`.
     fn state_into(&self, l: usize, out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate() {
@@ -612,6 +688,9 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
         mut rec: Option<(&mut Schedule, &mut K)>,
         mut check: Option<(&mut [Result<()>], &mut usize)>,
     ) -> bool {
+        if !HELD && self.m == 1 {
+            return self.smooth_one_input(input, grid, dt, (k, end), rec, check);
+        }
         // the driver's loop (`steps`), on a copy of the state in local variables (the small
         // part x̃, the only one every step changes, as a value of its own); absorbing, so
         // never checked inside
