@@ -10,7 +10,7 @@
 
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
-use super::driver::{Stepper, drive, first_non_finite};
+use super::driver::{Schedule, Stepper, drive, first_non_finite, steps, times};
 use super::grid::Grid;
 use super::input::Input;
 use super::plumbing::{Sink, Start};
@@ -150,6 +150,46 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
     fn record<S: Sink>(&mut self, sink: &mut S, t: f64) {
         let y = self.c * self.x + self.d * self.u0;
         sink.record(t, self.x.as_slice(), y.as_slice());
+    }
+    /// The driver's loop (`steps`) on copies of the state and the matrices in local variables
+    /// (registers: the state is not stored and loaded back every step, which lengthened the
+    /// chain of a step), the same operations as [`advance`](Stepper::advance) and
+    /// [`record`](Stepper::record).
+    #[inline(always)]
+    fn run_steps<const HELD: bool, I: Input + ?Sized, S: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        mut rec: Option<(&mut Schedule, &mut S)>,
+        check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool {
+        if check.is_some() {
+            return steps::<HELD, _, _, _>(self, input, grid, dt, (k, end), rec, check);
+        }
+        let (phi, g0, g1, c, d) = (self.phi, self.g0, self.g1, self.c, self.d);
+        let (mut x, mut u0) = (self.x, self.u0);
+        for j in k..end {
+            let (_, _, t1) = times(grid, dt, j);
+            let mut u1 = SVector::<f64, M>::zeros();
+            input.eval(t1, u1.as_mut_slice());
+            x = if FOH {
+                phi * x + g0 * u0 + g1 * u1
+            } else {
+                phi * x + g0 * u0
+            };
+            u0 = u1;
+            if let Some((schedule, sink)) = rec.as_mut()
+                && j + 1 == schedule.next
+            {
+                let y = c * x + d * u0;
+                sink.record(t1, x.as_slice(), y.as_slice());
+                schedule.advance();
+            }
+        }
+        (self.x, self.u0) = (x, u0);
+        false
     }
 }
 
