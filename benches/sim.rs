@@ -6,9 +6,10 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use dynsys::prelude::*;
-use dynsys::sim::{Constant, Zero};
+use dynsys::sim::{Constant, Sine, Zero};
 
 mod cases;
+use cases::{HeapHand, StackHand, Store};
 
 fn dc_motor(c: &mut Criterion) {
     let motor = cases::dc_motor();
@@ -16,15 +17,22 @@ fn dc_motor(c: &mut Criterion) {
     let sim = Rk4::new(h).unwrap();
     let mut g = c.benchmark_group("dc_motor_step");
     g.sample_size(10);
+    let step = StepInput::unit();
+    let sine = Sine {
+        amplitude: 1.0,
+        omega: 50.0,
+        phase: 0.0,
+    };
     for steps in [10_000usize, 100_000, 1_000_000] {
         let t_end = steps as f64 * h;
         g.throughput(Throughput::Elements(steps as u64));
         let mut resp = Response::default();
+        let mut hand = StackHand::<3>::new(&motor, h, steps);
         g.bench_with_input(BenchmarkId::new("run_reuse", steps), &steps, |b, _| {
             b.iter(|| {
                 sim.run(
                     &motor,
-                    &StepInput::unit(),
+                    &step,
                     &[0.0; 3],
                     t_end,
                     Record::all().reuse(&mut resp),
@@ -33,14 +41,68 @@ fn dc_motor(c: &mut Criterion) {
                 black_box(&resp);
             })
         });
+        g.bench_with_input(BenchmarkId::new("hand_reuse", steps), &steps, |b, _| {
+            b.iter(|| hand.run_step(Store::Reused(1), |_, _, _| {}))
+        });
         g.bench_with_input(
             BenchmarkId::new("step_allocating", steps),
             &steps,
             |b, _| b.iter(|| black_box(sim.step_response(&motor, 0, t_end).unwrap())),
         );
-        let mut hand = cases::DcMotorHand::new(&motor, h, steps);
-        g.bench_with_input(BenchmarkId::new("hand_smatrix", steps), &steps, |b, _| {
-            b.iter(|| hand.run())
+        g.bench_with_input(BenchmarkId::new("hand_fresh", steps), &steps, |b, _| {
+            b.iter(|| hand.run_step(Store::Fresh, |_, _, _| {}))
+        });
+        g.bench_with_input(
+            BenchmarkId::new("every_100_reuse", steps),
+            &steps,
+            |b, _| {
+                b.iter(|| {
+                    sim.run(
+                        &motor,
+                        &step,
+                        &[0.0; 3],
+                        t_end,
+                        Record::every(100).reuse(&mut resp),
+                    )
+                    .unwrap();
+                    black_box(&resp);
+                })
+            },
+        );
+        g.bench_with_input(BenchmarkId::new("hand_every_100", steps), &steps, |b, _| {
+            b.iter(|| hand.run_step(Store::Reused(100), |_, _, _| {}))
+        });
+        g.bench_with_input(BenchmarkId::new("streamed", steps), &steps, |b, _| {
+            b.iter(|| {
+                let mut s = 0.0;
+                let f = |t: f64, x: &[f64], y: &[f64]| s += t + x[0] + y[0];
+                sim.run(&motor, &step, &[0.0; 3], t_end, Record::all().stream(f))
+                    .unwrap();
+                black_box(s)
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("hand_streamed", steps), &steps, |b, _| {
+            b.iter(|| {
+                let mut s = 0.0;
+                hand.run_step(Store::Streamed, |t, x, y| s += t + x[0] + y);
+                black_box(s)
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("sine_reuse", steps), &steps, |b, _| {
+            b.iter(|| {
+                sim.run(
+                    &motor,
+                    &sine,
+                    &[0.0; 3],
+                    t_end,
+                    Record::all().reuse(&mut resp),
+                )
+                .unwrap();
+                black_box(&resp);
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("hand_sine", steps), &steps, |b, _| {
+            b.iter(|| hand.run_smooth(Store::Reused(1), |t| (50.0 * t).sin()))
         });
     }
     g.finish();
@@ -52,29 +114,47 @@ fn large(c: &mut Criterion) {
     let steps = 20_000usize;
     let h = 1e-3;
     let sim = Rk4::new(h).unwrap();
-    for n in [16usize, 64] {
-        let model = cases::random_stable(n, 42 + n as u64);
-        let x0 = vec![0.1; n];
-        let mut resp = Response::default();
-        g.throughput(Throughput::Elements(steps as u64));
-        g.bench_with_input(BenchmarkId::new("run_reuse", n), &n, |b, _| {
-            b.iter(|| {
-                sim.run(
-                    &model,
-                    &StepInput::unit(),
-                    &x0,
-                    steps as f64 * h,
-                    Record::all().reuse(&mut resp),
-                )
-                .unwrap();
-                black_box(&resp);
-            })
-        });
-        let mut hand = cases::GemvHand::new(&model, h, steps);
-        g.bench_with_input(BenchmarkId::new("hand_gemv", n), &n, |b, _| {
-            b.iter(|| hand.run())
-        });
+    let t_end = steps as f64 * h;
+    g.throughput(Throughput::Elements(steps as u64));
+    macro_rules! stack {
+        ($($n:literal),*) => {$({
+            let model = cases::random_stable($n, 42 + $n);
+            let mut resp = Response::default();
+            g.bench_with_input(BenchmarkId::new("run_reuse", $n), &$n, |b, _| {
+                b.iter(|| {
+                    sim.run(&model, &StepInput::unit(), &[0.0; $n], t_end,
+                        Record::all().reuse(&mut resp))
+                        .unwrap();
+                    black_box(&resp);
+                })
+            });
+            let mut hand = StackHand::<$n>::new(&model, h, steps);
+            g.bench_with_input(BenchmarkId::new("hand_stack", $n), &$n, |b, _| {
+                b.iter(|| hand.run_step(Store::Reused(1), |_, _, _| {}))
+            });
+        })*};
     }
+    stack!(5, 8, 16);
+    let model = cases::random_stable(64, 42 + 64);
+    let x0 = vec![0.1; 64];
+    let mut resp = Response::default();
+    g.bench_with_input(BenchmarkId::new("run_reuse", 64), &64, |b, _| {
+        b.iter(|| {
+            sim.run(
+                &model,
+                &StepInput::unit(),
+                &x0,
+                t_end,
+                Record::all().reuse(&mut resp),
+            )
+            .unwrap();
+            black_box(&resp);
+        })
+    });
+    let mut hand = HeapHand::new(&model, h, steps);
+    g.bench_with_input(BenchmarkId::new("hand_heap", 64), &64, |b, _| {
+        b.iter(|| hand.run())
+    });
     g.finish();
 }
 
@@ -154,6 +234,10 @@ fn holds(c: &mut Criterion) {
             black_box(&resp);
         })
     });
+    let mut hand = StackHand::<3>::zoh(&sampled, h, steps);
+    g.bench_function("hand_zoh_reuse", |b| {
+        b.iter(|| hand.run_step(Store::Reused(1), |_, _, _| {}))
+    });
     g.bench_function("foh_run_reuse", |b| {
         b.iter(|| {
             foh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut resp))
@@ -201,7 +285,7 @@ fn batch(c: &mut Criterion) {
                             &StepInput::unit(),
                             &[0.0; 3],
                             steps as f64 * h,
-                            Record::all().summary(|r| *r.state(2).last().unwrap()),
+                            Record::every(steps).summary(|r| *r.state(2).last().unwrap()),
                         ))
                     })
                 })
@@ -226,6 +310,45 @@ fn batch(c: &mut Criterion) {
             },
         );
     }
+    g.finish();
+    // 16 states: lanes against single runs, one thread
+    let mut g = c.benchmark_group("batch_64_random_16_states");
+    g.sample_size(10);
+    let (variants, steps, h) = (64usize, 5_000usize, 1e-3);
+    let models: Vec<StateSpace> = (0..variants)
+        .map(|k| cases::random_stable(16, 1000 + k as u64))
+        .collect();
+    let sim = Rk4::new(h).unwrap();
+    let t_end = steps as f64 * h;
+    let u = StepInput::unit();
+    g.throughput(Throughput::Elements((variants * steps) as u64));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    g.bench_function("lanes_1_thread", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                black_box(sim.run_batch(
+                    &models,
+                    &u,
+                    &[0.0; 16],
+                    t_end,
+                    Record::every(steps).summary(|r| *r.output(0).last().unwrap()),
+                ))
+            })
+        })
+    });
+    g.bench_function("single_runs", |b| {
+        b.iter(|| {
+            for m in &models {
+                black_box(
+                    sim.run(m, &u, &[0.0; 16], t_end, Record::every(steps))
+                        .unwrap(),
+                );
+            }
+        })
+    });
     g.finish();
 }
 

@@ -1,48 +1,86 @@
-//! Speed of the RK4 core against hand-written loops (the practical limit on this machine).
+//! Speed of the RK4 core against the tightest hand-written loops (the practical limit on this
+//! machine), the figure of record for the speed goals.
 //!
-//! For each case: ns per step of dynsys (`Rk4::run` reusing its response with
-//! `Record::all().reuse(..)`, and the allocating `step_response` for the dc motor) and of a hand-written loop doing the same work
-//! (same signals stored into buffers reused across runs), and their ratio. Figures are medians
-//! of several interleaved repetitions. `DYNSYS_FAST=1` runs a few thousand steps a case (CI).
-//! Build with `--release`, and `--features rayon` for the batch rows (columns there: ns per
-//! step on 1 thread, on 2 threads, and the speed-up). The cases (models and
-//! hand-written loops) live in `benches/cases/mod.rs`, shared with the criterion benches.
+//! Each row: ns per step of dynsys, of the hand-written loop doing the same work for the same
+//! input class and storage (`benches/cases/mod.rs`: the precomputed RK4 map on stack arrays,
+//! one input term for a held input or three for a smooth one, t, x and y stored the same way),
+//! their ratio, and the goal. Lane rows: ns per variant-step, and the speed-up over the
+//! single-run limit. Figures are medians of interleaved repetitions, after a warm-up.
+//! `DYNSYS_FAST=1` runs a few thousand steps a case (CI). Build with `--release`, with
+//! `--features rayon` for the batch rows, and once more with
+//! `RUSTFLAGS="-C target-cpu=native"` for the widest lanes the machine has.
 use std::hint::black_box;
 use std::time::Instant;
 
 use dynsys::prelude::*;
-use dynsys::sim::{Constant, Zero};
+use dynsys::sim::{Constant, Sine, Zero};
 
 #[path = "../benches/cases/mod.rs"]
 mod cases;
+use cases::{HeapHand, StackHand, Store};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
 }
 
-/// Runs `f` and `g` (each doing `steps` steps) `reps` times, interleaved, after one warm-up
-/// each; medians in ns per step.
-fn race(reps: usize, steps: usize, mut f: impl FnMut(), mut g: impl FnMut()) -> (f64, f64) {
+/// Runs `f` and `g` (each `work` steps or variant-steps) `reps` times, interleaved, after one
+/// warm-up each; medians in ns per step.
+fn race(reps: usize, work: usize, mut f: impl FnMut(), mut g: impl FnMut()) -> (f64, f64) {
     let (mut a, mut b) = (Vec::new(), Vec::new());
     f();
     g();
     for _ in 0..reps {
         let t = Instant::now();
         f();
-        a.push(t.elapsed().as_nanos() as f64 / steps as f64);
+        a.push(t.elapsed().as_nanos() as f64 / work as f64);
         let t = Instant::now();
         g();
-        b.push(t.elapsed().as_nanos() as f64 / steps as f64);
+        b.push(t.elapsed().as_nanos() as f64 / work as f64);
     }
     (median(a), median(b))
 }
 
-fn row(name: &str, ours: f64, limit: f64) {
-    println!(
-        "{name:<46} {ours:>10.2} {limit:>10.2} {:>7.2}x",
-        ours / limit
-    );
+/// What a row is held to.
+#[derive(Clone, Copy)]
+enum Goal {
+    /// dynsys / limit at most this
+    Ratio(f64),
+    /// limit / dynsys at least this (a speed-up)
+    Faster(f64),
+    /// dynsys at most this many ns (no limit)
+    Ns(f64),
+    /// shown, not a goal
+    Info,
+}
+
+fn row(name: &str, ours: f64, limit: f64, goal: Goal) {
+    let (ratio, goal) = match goal {
+        Goal::Ratio(g) => {
+            let r = ours / limit;
+            (format!("{r:.2}x"), format!("<= {g}x {}", mark(r <= g)))
+        }
+        Goal::Faster(g) => {
+            let r = limit / ours;
+            (
+                format!("{r:.2}x faster"),
+                format!(">= {g}x {}", mark(r >= g)),
+            )
+        }
+        Goal::Ns(g) => ("".into(), format!("<= {g} ns {}", mark(ours <= g))),
+        Goal::Info if limit.is_nan() => (String::new(), String::new()),
+        Goal::Info => (format!("{:.2}x", ours / limit), String::new()),
+    };
+    let limit = if limit.is_nan() {
+        "-".to_string()
+    } else {
+        format!("{limit:.2}")
+    };
+    println!("{name:<58} {ours:>9.2} {limit:>9} {ratio:>13}  {goal}");
+}
+
+fn mark(ok: bool) -> &'static str {
+    if ok { "ok" } else { "MISSED" }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -52,13 +90,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "dynsys RK4 bench_report ({} mode; ns per step, medians of {reps} interleaved runs)",
         if fast { "DYNSYS_FAST" } else { "full" }
     );
+    println!("build: {}", features());
     println!("load average before: {}", load());
     println!(
-        "{:<46} {:>10} {:>10} {:>8}",
+        "{:<58} {:>9} {:>9} {:>13}  goal",
         "case", "dynsys", "limit", "ratio"
     );
+    single_runs(fast, reps)?;
+    sizes(fast, reps)?;
+    nonlinear(fast, reps)?;
+    holds(fast, reps)?;
+    batch(fast, reps)?;
+    println!("load average after: {}", load());
+    Ok(())
+}
 
-    // dc motor, unit step on ea, h = 1e-5, vs the precomputed SMatrix<3, 3> loop
+/// The dc motor (3 states), h = 1e-5, every path of the run surface.
+fn single_runs(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
     let motor = cases::dc_motor();
     let h = 1e-5;
     let sim = Rk4::new(h)?;
@@ -67,22 +115,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         &[10_000, 100_000, 1_000_000]
     };
+    let sine = Sine {
+        amplitude: 1.0,
+        omega: 50.0,
+        phase: 0.0,
+    };
+    println!("-- dc motor, 3 states, h = 1e-5; unit step (held: one input term) unless said");
     for &steps in sizes {
         let t_end = steps as f64 * h;
-        let mut hand = cases::DcMotorHand::new(&motor, h, steps);
-        let mut resp = Response::default();
         let r = if steps >= 1_000_000 {
             reps.min(7)
         } else {
             reps
         };
+        let mut hand = StackHand::<3>::new(&motor, h, steps);
+        let mut resp = Response::default();
+        let step = StepInput::unit();
         let (a, b) = race(
             r,
             steps,
             || {
                 sim.run(
                     &motor,
-                    &StepInput::unit(),
+                    &step,
                     &[0.0; 3],
                     t_end,
                     Record::all().reuse(&mut resp),
@@ -90,12 +145,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .expect("run");
                 black_box(&resp);
             },
-            || hand.run(),
+            || hand.run_step(Store::Reused(1), |_, _, _| {}),
         );
         row(
-            &format!("dc motor {steps} steps, run, reused Response"),
+            &format!("{steps} steps, reused Response"),
             a,
             b,
+            Goal::Ratio(1.2),
         );
         let (a, b) = race(
             r,
@@ -103,46 +159,139 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             || {
                 black_box(sim.step_response(&motor, 0, t_end).expect("run"));
             },
-            || hand.run(),
+            || hand.run_step(Store::Fresh, |_, _, _| {}),
         );
-        row(&format!("dc motor {steps} steps, step_response, new"), a, b);
-    }
-
-    // random stable systems vs one bare gemv a step
-    for n in [16usize, 64] {
-        let steps = if fast { 2_000 } else { 20_000 };
-        let model = cases::random_stable(n, 42 + n as u64);
-        let h = 1e-3;
-        let sim = Rk4::new(h)?;
-        let t_end = steps as f64 * h;
-        let mut hand = cases::GemvHand::new(&model, h, steps);
-        let x0 = vec![0.1; n];
-        let mut resp = Response::default();
+        row(
+            &format!("{steps} steps, new Response (step_response)"),
+            a,
+            b,
+            Goal::Ratio(1.2),
+        );
         let (a, b) = race(
-            reps,
+            r,
             steps,
             || {
                 sim.run(
-                    &model,
-                    &StepInput::unit(),
-                    &x0,
+                    &motor,
+                    &step,
+                    &[0.0; 3],
+                    t_end,
+                    Record::every(100).reuse(&mut resp),
+                )
+                .expect("run");
+                black_box(&resp);
+            },
+            || hand.run_step(Store::Reused(100), |_, _, _| {}),
+        );
+        row(
+            &format!("{steps} steps, Record::every(100), reused"),
+            a,
+            b,
+            Goal::Ratio(1.2),
+        );
+        let (mut s1, mut s2) = (0.0, 0.0);
+        let (a, b) = race(
+            r,
+            steps,
+            || {
+                let f = |t: f64, x: &[f64], y: &[f64]| s1 += t + x[0] + y[0];
+                sim.run(&motor, &step, &[0.0; 3], t_end, Record::all().stream(f))
+                    .expect("run");
+            },
+            || hand.run_step(Store::Streamed, |t, x, y| s2 += t + x[0] + y),
+        );
+        black_box((s1, s2));
+        row(
+            &format!("{steps} steps, streamed to a closure"),
+            a,
+            b,
+            Goal::Ratio(1.2),
+        );
+        let (a, b) = race(
+            r,
+            steps,
+            || {
+                sim.run(
+                    &motor,
+                    &sine,
+                    &[0.0; 3],
                     t_end,
                     Record::all().reuse(&mut resp),
                 )
                 .expect("run");
                 black_box(&resp);
             },
-            || hand.run(),
+            || hand.run_smooth(Store::Reused(1), |t| (50.0 * t).sin()),
         );
-        row(&format!("random {n} states {steps} steps vs gemv"), a, b);
+        row(
+            &format!("{steps} steps, sine (three input terms), reused"),
+            a,
+            b,
+            Goal::Ratio(1.2),
+        );
     }
+    Ok(())
+}
 
-    // nonlinear models through Dynamics vs hand-written RK4 of the same equations
+/// Random stable systems against stack-array loops of their size (5–16 states) and a heap
+/// loop (64 states); unit step, reused storage.
+fn sizes(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
+    let steps = if fast { 2_000 } else { 20_000 };
+    let h = 1e-3;
+    let sim = Rk4::new(h)?;
+    let t_end = steps as f64 * h;
+    println!("-- random stable systems, {steps} steps, unit step, reused Response");
+    macro_rules! stack {
+        ($($n:literal),*) => {$({
+            let model = cases::random_stable($n, 42 + $n);
+            let mut hand = StackHand::<$n>::new(&model, h, steps);
+            let mut resp = Response::default();
+            let (a, b) = race(
+                reps,
+                steps,
+                || {
+                    sim.run(&model, &StepInput::unit(), &[0.0; $n], t_end, Record::all().reuse(&mut resp))
+                        .expect("run");
+                    black_box(&resp);
+                },
+                || hand.run_step(Store::Reused(1), |_, _, _| {}),
+            );
+            row(&format!("{} states vs stack arrays", $n), a, b, Goal::Ratio(1.3));
+        })*};
+    }
+    stack!(5, 8, 16);
+    let model = cases::random_stable(64, 42 + 64);
+    let mut hand = HeapHand::new(&model, h, steps);
+    let x0 = vec![0.1; 64];
+    let mut resp = Response::default();
+    let (a, b) = race(
+        reps,
+        steps,
+        || {
+            sim.run(
+                &model,
+                &StepInput::unit(),
+                &x0,
+                t_end,
+                Record::all().reuse(&mut resp),
+            )
+            .expect("run");
+            black_box(&resp);
+        },
+        || hand.run(),
+    );
+    row("64 states vs heap loop", a, b, Goal::Ratio(1.2));
+    Ok(())
+}
+
+/// Nonlinear models through `Dynamics` against hand-written RK4 of the same equations.
+fn nonlinear(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
     let steps = if fast { 2_000 } else { 100_000 };
     let h = 1e-5;
     let sim = Rk4::new(h)?;
     let t_end = steps as f64 * h;
     let dt = sim.grid(0.0, t_end)?.dt();
+    println!("-- nonlinear models (Dynamics), {steps} steps, reused Response");
     let mut resp = Response::default();
     let mut buf = vec![0.0; 5 * (steps + 1)];
     let pendulum = cases::pendulum();
@@ -162,7 +311,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         || cases::pendulum_hand(steps, dt, &mut buf),
     );
-    row(&format!("pendulum {steps} steps (Dynamics)"), a, b);
+    row("pendulum", a, b, Goal::Ratio(1.2));
     let (x0, e0) = cases::maglev_equilibrium();
     let u = Constant(vec![e0]);
     let maglev = cases::maglev();
@@ -177,70 +326,49 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         || cases::maglev_hand(steps, dt, &mut buf),
     );
-    row(&format!("maglev {steps} steps (Dynamics)"), a, b);
-
-    holds(fast, reps)?;
-    batch(fast, reps)?;
-    println!("load average after: {}", load());
+    row("maglev", a, b, Goal::Ratio(1.2));
     Ok(())
 }
 
-/// The exact holds and the discrete recursion against the RK4 fast path (the "limit" column
-/// is RK4's own run on the same model, step and storage: a ratio at or below 1 is as fast).
+/// The exact holds and the discrete recursion on the dc motor, against the same loop shape
+/// `x+ = Φ x + Γ u` on stack arrays (one input term: the step is held), reused storage.
 fn holds(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
     let motor = cases::dc_motor();
     let h = 1e-5;
     let steps = if fast { 2_000 } else { 100_000 };
     let t_end = steps as f64 * h;
     let sampled = motor.c2d(h, C2d::Zoh)?;
-    let (rk4, zoh, foh) = (Rk4::new(h)?, Zoh::new(h)?, Foh::new(h)?);
+    let (zoh, foh, rk4) = (Zoh::new(h)?, Foh::new(h)?, Rk4::new(h)?);
     let u = StepInput::unit();
-    let (mut a, mut b) = (Response::default(), Response::default());
-    println!(
-        "{:<46} {:>10} {:>10} {:>8}",
-        "exact holds vs RK4", "method", "RK4", "ratio"
-    );
-    let mut rk4_run = || {
-        rk4.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut b))
-            .expect("run");
-        black_box(&b);
+    let mut resp = Response::default();
+    let mut hand = StackHand::<3>::zoh(&sampled, h, steps);
+    println!("-- exact holds, dc motor, {steps} steps of 1e-5, unit step, reused Response");
+    let mut one = |name: &str, run: &mut dyn FnMut(&mut Response)| {
+        let (a, b) = race(
+            reps,
+            steps,
+            || {
+                run(&mut resp);
+                black_box(&resp);
+            },
+            || hand.run_step(Store::Reused(1), |_, _, _| {}),
+        );
+        row(name, a, b, Goal::Ratio(1.2));
     };
-    let (x, y) = race(
-        reps,
-        steps,
-        || {
-            zoh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut a))
-                .expect("run");
-            black_box(&a);
+    one("Zoh vs stack loop x+ = Phi x + Gamma u", &mut |r| {
+        zoh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(r))
+            .expect("run")
+    });
+    one("Foh (held input) vs the same loop", &mut |r| {
+        foh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(r))
+            .expect("run")
+    });
+    one(
+        "discrete recursion (c2d zoh model) vs the same loop",
+        &mut |r| {
+            rk4.run(&sampled, &u, &[0.0; 3], t_end, Record::all().reuse(r))
+                .expect("run")
         },
-        &mut rk4_run,
-    );
-    row(&format!("dc motor {steps} steps, Zoh, reused"), x, y);
-    let (x, y) = race(
-        reps,
-        steps,
-        || {
-            foh.run(&motor, &u, &[0.0; 3], t_end, Record::all().reuse(&mut a))
-                .expect("run");
-            black_box(&a);
-        },
-        &mut rk4_run,
-    );
-    row(&format!("dc motor {steps} steps, Foh, reused"), x, y);
-    let (x, y) = race(
-        reps,
-        steps,
-        || {
-            rk4.run(&sampled, &u, &[0.0; 3], t_end, Record::all().reuse(&mut a))
-                .expect("run");
-            black_box(&a);
-        },
-        &mut rk4_run,
-    );
-    row(
-        &format!("dc motor {steps} samples, discrete recursion"),
-        x,
-        y,
     );
     Ok(())
 }
@@ -250,20 +378,98 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
     let variants = if fast { 100 } else { 1000 };
     let steps = if fast { 1_000 } else { 10_000 };
     let h = 1e-5;
+    let t_end = steps as f64 * h;
     let models = cases::dc_motor_variants(variants);
     let sim = Rk4::new(h)?;
-    let t_end = steps as f64 * h;
     let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let pool2 = rayon::ThreadPoolBuilder::new().num_threads(2).build()?;
-    let (mut r1, mut r2) = (Vec::new(), Vec::new());
-    let (one, two) = race(
+    let work = variants * steps;
+    println!("-- lane batches: {variants} dc-motor variants x {steps} steps; ns per variant-step");
+    // the single-run limit: the hand-written loop, nothing stored
+    let mut hand = StackHand::<3>::new(&cases::dc_motor(), h, steps);
+    let mut acc = 0.0;
+    let final_angle = |r: &Response| *r.state(2).last().unwrap_or(&0.0);
+    let u = StepInput::unit();
+    let (lanes1, limit) = race(
         reps,
-        variants * steps,
+        work,
         || {
             pool1.install(|| {
                 black_box(sim.run_batch(
                     &models,
-                    &StepInput::unit(),
+                    &u,
+                    &[0.0; 3],
+                    t_end,
+                    Record::every(steps).summary(final_angle),
+                ))
+            });
+        },
+        || {
+            for _ in 0..variants {
+                hand.run_step(Store::Streamed, |_, _, y| acc += y);
+            }
+        },
+    );
+    black_box(acc);
+    let goal = if cfg!(target_feature = "avx512f") || cfg!(target_feature = "avx2") {
+        5.0
+    } else {
+        3.0
+    };
+    row(
+        "3 states, 1 thread, final angle kept, vs single-run limit",
+        lanes1,
+        limit,
+        Goal::Faster(goal),
+    );
+    let (two, all2) = race(
+        reps,
+        work,
+        || {
+            pool2.install(|| {
+                black_box(sim.run_batch(
+                    &models,
+                    &u,
+                    &[0.0; 3],
+                    t_end,
+                    Record::every(steps).summary(final_angle),
+                ))
+            });
+        },
+        || {
+            pool2.install(|| {
+                black_box(sim.run_batch(
+                    &models,
+                    &u,
+                    &[0.0; 3],
+                    t_end,
+                    Record::all().summary(final_angle),
+                ))
+            });
+        },
+    );
+    row(
+        "3 states, 2 threads, final angle kept",
+        two,
+        f64::NAN,
+        Goal::Ns(1.0),
+    );
+    row(
+        "3 states, 2 threads, every sample kept for the summary",
+        all2,
+        f64::NAN,
+        Goal::Info,
+    );
+    // all responses kept: memory speed
+    let (mut r1, mut r2) = (Vec::new(), Vec::new());
+    let (one, two) = race(
+        reps.min(5),
+        work,
+        || {
+            pool1.install(|| {
+                black_box(sim.run_batch(
+                    &models,
+                    &u,
                     &[0.0; 3],
                     t_end,
                     Record::all().reuse_each(&mut r1),
@@ -274,7 +480,7 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
             pool2.install(|| {
                 black_box(sim.run_batch(
                     &models,
-                    &StepInput::unit(),
+                    &u,
                     &[0.0; 3],
                     t_end,
                     Record::all().reuse_each(&mut r2),
@@ -282,52 +488,78 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
             });
         },
     );
-    println!(
-        "{:<46} {one:>10.2} {two:>10.2} {:>7.2}x speed-up (1 thread / 2 threads)",
-        format!("batch {variants}x{steps}, all responses kept"),
-        one / two
-    );
     drop((r1, r2));
-    // the same sweep keeping one figure per variant (responses reused per worker, in cache)
-    let summary = |r: &Response| *r.state(2).last().unwrap_or(&0.0);
-    let (one, two) = race(
+    row(
+        "3 states, all responses kept, 1 thread (limit: 2 threads)",
+        one,
+        two,
+        Goal::Info,
+    );
+    // 16 states: lanes against single runs, per core
+    let n16 = if fast { 16 } else { 64 };
+    let steps16 = if fast { 500 } else { 5_000 };
+    let t16 = steps16 as f64 * 1e-3;
+    let sim16 = Rk4::new(1e-3)?;
+    let models16: Vec<StateSpace> = (0..n16)
+        .map(|k| cases::random_stable(16, 1000 + k as u64))
+        .collect();
+    let last = |r: &Response| *r.output(0).last().unwrap_or(&0.0);
+    let (lanes, singles) = race(
         reps,
-        variants * steps,
+        n16 * steps16,
         || {
             pool1.install(|| {
-                black_box(sim.run_batch(
-                    &models,
-                    &StepInput::unit(),
-                    &[0.0; 3],
-                    t_end,
-                    Record::all().summary(summary),
+                black_box(sim16.run_batch(
+                    &models16,
+                    &u,
+                    &[0.0; 16],
+                    t16,
+                    Record::every(steps16).summary(last),
                 ))
             });
         },
         || {
-            pool2.install(|| {
-                black_box(sim.run_batch(
-                    &models,
-                    &StepInput::unit(),
-                    &[0.0; 3],
-                    t_end,
-                    Record::all().summary(summary),
-                ))
-            });
+            for m in &models16 {
+                black_box(
+                    sim16
+                        .run(m, &u, &[0.0; 16], t16, Record::every(steps16))
+                        .expect("run"),
+                );
+            }
         },
     );
-    println!(
-        "{:<46} {one:>10.2} {two:>10.2} {:>7.2}x speed-up (1 thread / 2 threads)",
-        format!("batch {variants}x{steps}, final angle kept"),
-        one / two
+    row(
+        &format!("16 states, {n16} variants, 1 thread, vs single runs"),
+        lanes,
+        singles,
+        Goal::Faster(2.0),
     );
     Ok(())
 }
 
 #[cfg(not(feature = "rayon"))]
 fn batch(_fast: bool, _reps: usize) -> Result<(), Box<dyn std::error::Error>> {
-    println!("batch: build with --features rayon to measure 1 vs 2 threads");
+    println!("-- lane batches: build with --features rayon");
     Ok(())
+}
+
+fn features() -> String {
+    let f = [
+        ("sse2", cfg!(target_feature = "sse2")),
+        ("avx2", cfg!(target_feature = "avx2")),
+        ("fma", cfg!(target_feature = "fma")),
+        ("avx512f", cfg!(target_feature = "avx512f")),
+    ];
+    let on: Vec<&str> = f.iter().filter(|(_, b)| *b).map(|(n, _)| *n).collect();
+    format!(
+        "target features {} ({})",
+        on.join(" "),
+        if cfg!(target_feature = "avx2") {
+            "target-cpu=native or similar"
+        } else {
+            "default target"
+        }
+    )
 }
 
 fn load() -> String {

@@ -66,6 +66,7 @@ pub mod grid;
 mod hold;
 pub mod input;
 mod kernel;
+mod lanes;
 pub mod lti;
 pub mod nonlinear;
 pub(crate) mod plumbing;
@@ -80,7 +81,7 @@ pub mod step_info;
 mod system;
 
 #[cfg(feature = "rayon")]
-pub use batch::{BatchDestination, ReuseEach, Summary};
+pub use batch::{BatchDestination, BatchInputs, BatchStates, Each, ReuseEach, StreamEach, Summary};
 pub use grid::Grid;
 pub use hold::{Foh, Zoh};
 pub use input::{

@@ -10,10 +10,9 @@
 
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
-use super::driver::{Stepper, drive, first_non_finite};
+use super::driver::{Schedule, Stepper, drive, first_non_finite, steps, times};
 use super::grid::Grid;
 use super::input::Input;
-use super::lti::fixed;
 use super::plumbing::{Sink, Start};
 use crate::error::Result;
 use crate::ss::StateSpace;
@@ -81,6 +80,11 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
     }
 }
 
+/// `src` as a fixed-size matrix (the caller guarantees the sizes match).
+fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
+    SMatrix::<f64, R, C>::from_fn(|i, j| src[(i, j)])
+}
+
 /// Fixed-size stepper: N states, M inputs, P outputs; `FOH` adds the term `Γ1 u(t + dt)`.
 struct Fixed<const N: usize, const M: usize, const P: usize, const FOH: bool> {
     phi: SMatrix<f64, N, N>,
@@ -91,6 +95,8 @@ struct Fixed<const N: usize, const M: usize, const P: usize, const FOH: bool> {
     x: SVector<f64, N>,
     /// the input at the start of the step (after a step: at its end)
     u0: SVector<f64, M>,
+    /// `x`, `u0` saved for a replay
+    saved: (SVector<f64, N>, SVector<f64, M>),
 }
 
 impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M, P, FOH> {
@@ -103,6 +109,7 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M
             d: fixed(r.d),
             x: SVector::<f64, N>::from_column_slice(x0),
             u0: SVector::zeros(),
+            saved: (SVector::zeros(), SVector::zeros()),
         }
     }
 }
@@ -110,6 +117,16 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M
 impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
     for Fixed<N, M, P, FOH>
 {
+    // A non-finite state stays non-finite: every new component is a dense sum over the old
+    // ones (`Φ x`, no product skipped), and `0 · ±∞`, `∞ − ∞` and every operation on NaN
+    // are NaN; so the driver checks every few steps and replays from `save` on failure.
+    const ABSORBING: bool = true;
+    fn save(&mut self) {
+        self.saved = (self.x, self.u0);
+    }
+    fn restore(&mut self) {
+        (self.x, self.u0) = self.saved;
+    }
     #[inline(always)]
     fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
         input.eval(t0, self.u0.as_mut_slice());
@@ -134,6 +151,46 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
         let y = self.c * self.x + self.d * self.u0;
         sink.record(t, self.x.as_slice(), y.as_slice());
     }
+    /// The driver's loop (`steps`) on copies of the state and the matrices in local variables
+    /// (registers: the state is not stored and loaded back every step, which lengthened the
+    /// chain of a step), the same operations as [`advance`](Stepper::advance) and
+    /// [`record`](Stepper::record).
+    #[inline(always)]
+    fn run_steps<const HELD: bool, I: Input + ?Sized, S: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        mut rec: Option<(&mut Schedule, &mut S)>,
+        check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool {
+        if check.is_some() {
+            return steps::<HELD, _, _, _>(self, input, grid, dt, (k, end), rec, check);
+        }
+        let (phi, g0, g1, c, d) = (self.phi, self.g0, self.g1, self.c, self.d);
+        let (mut x, mut u0) = (self.x, self.u0);
+        for j in k..end {
+            let (_, _, t1) = times(grid, dt, j);
+            let mut u1 = SVector::<f64, M>::zeros();
+            input.eval(t1, u1.as_mut_slice());
+            x = if FOH {
+                phi * x + g0 * u0 + g1 * u1
+            } else {
+                phi * x + g0 * u0
+            };
+            u0 = u1;
+            if let Some((schedule, sink)) = rec.as_mut()
+                && j + 1 == schedule.next
+            {
+                let y = c * x + d * u0;
+                sink.record(t1, x.as_slice(), y.as_slice());
+                schedule.advance();
+            }
+        }
+        (self.x, self.u0) = (x, u0);
+        false
+    }
 }
 
 /// General stepper: `z = [x; u0; u1]` (`u1` for the first-order hold only),
@@ -148,6 +205,8 @@ struct General<const FOH: bool> {
     /// the next state
     xn: DVector<f64>,
     y: DVector<f64>,
+    /// `z` saved for a replay
+    saved: DVector<f64>,
 }
 
 impl<const FOH: bool> General<FOH> {
@@ -173,11 +232,20 @@ impl<const FOH: bool> General<FOH> {
             z,
             xn: DVector::zeros(n),
             y: DVector::zeros(p),
+            saved: DVector::zeros(n + terms * m),
         }
     }
 }
 
 impl<const FOH: bool> Stepper for General<FOH> {
+    // as for `Fixed`: `gemv` is a dense sum (no product skipped), so non-finite stays
+    const ABSORBING: bool = true;
+    fn save(&mut self) {
+        self.saved.copy_from(&self.z);
+    }
+    fn restore(&mut self) {
+        self.z.copy_from(&self.saved);
+    }
     #[inline(always)]
     fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
         let (n, m) = (self.n, self.m);

@@ -152,22 +152,26 @@ impl TryFrom<RawResponse> for Response {
     }
 }
 
-/// Writes samples into a [`Response`] sized beforehand. Holds the buffers as slices (not the
+/// Writes samples into the storage of a [`Response`], sized beforehand without filling what
+/// the run writes (see [`Response::record_many`]). Holds the buffers as slices (not the
 /// response) so the compiler can keep their addresses in registers inside the loop.
 pub(crate) struct Recorder<'a> {
     t: &'a mut [f64],
     x: &'a mut [f64],
     y: &'a mut [f64],
+    n: usize,
+    p: usize,
     ns: usize,
     j: usize,
     every: usize,
-    /// an output sample was not finite
-    bad_output: bool,
 }
 
 impl Sink for Recorder<'_> {
     fn every(&self) -> usize {
         self.every
+    }
+    fn strict(&self) -> bool {
+        false // a failed run leaves the response unspecified
     }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
@@ -179,40 +183,55 @@ impl Sink for Recorder<'_> {
         for (i, v) in x.iter().enumerate() {
             self.x[i * ns + j] = *v;
         }
-        let mut bad = false;
         for (i, v) in y.iter().enumerate() {
             self.y[i * ns + j] = *v;
-            bad |= v.to_bits() & EXPONENT == EXPONENT;
         }
-        self.bad_output |= bad;
         self.j = j + 1;
     }
 }
 
-/// The exponent bits of an f64: all set for NaN and ±∞.
-const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-
-impl Recorder<'_> {
-    /// After the run: the first output that was not finite, as an error naming its index
-    /// and time (a NaN input through D, a NaN or overflowing user `outputs`).
-    ///
-    /// # Errors
-    /// [`Error::NonFinite`] for the first non-finite output sample.
-    pub(crate) fn check_outputs(&self) -> Result<()> {
-        if !self.bad_output {
-            return Ok(());
+impl<'a> Recorder<'a> {
+    /// A recorder on `r`'s vectors, which `record_many` has sized for `sizes`.
+    fn on(r: &'a mut Response, (n, p, ns, every): Sizes) -> Recorder<'a> {
+        Recorder {
+            t: &mut r.t[..ns],
+            x: &mut r.x[..n * ns],
+            y: &mut r.y[..p * ns],
+            n,
+            p,
+            ns,
+            j: 0,
+            every,
         }
-        let ns = self.ns;
-        for j in 0..self.j {
-            for i in 0..self.y.len() / ns.max(1) {
-                let v = self.y[i * ns + j];
-                if !v.is_finite() {
-                    return Err(non_finite_output(i, self.t[j], v));
-                }
-            }
-        }
-        Ok(())
     }
+
+    /// Writes NaN into the samples `j..ns` a run did not record (it failed).
+    fn fill_rest(&mut self) {
+        let (ns, j) = (self.ns, self.j);
+        self.t[j..].fill(f64::NAN);
+        for i in 0..self.n {
+            self.x[i * ns + j..(i + 1) * ns].fill(f64::NAN);
+        }
+        for i in 0..self.p {
+            self.y[i * ns + j..(i + 1) * ns].fill(f64::NAN);
+        }
+        self.j = ns;
+    }
+}
+
+/// Whether every value is finite: `v · 0` is `±0` for a finite `v` and NaN for ±∞ and NaN,
+/// summed in eight independent lanes (whole vector registers: about half an instruction a
+/// value, where a test per value with its branch costs several).
+fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = v.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += x * 0.0;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+    acc.iter().sum::<f64>() + rest == 0.0
 }
 
 /// The error of a non-finite output `i` at time `t`.
@@ -228,49 +247,136 @@ pub(crate) fn non_finite_output(i: usize, t: f64, value: f64) -> Error {
     }
 }
 
-/// `v` resized to `len` (keeping its allocation when it has room), the growth tried first.
-fn try_resize(what: &str, v: &mut Vec<f64>, len: usize) -> Result<()> {
-    if len > v.len() {
-        v.try_reserve_exact(len - v.len())
-            .map_err(|_| Error::TooLarge {
-                what: format!("{what} of the response (the allocation failed: not enough memory)"),
-                requested: len as f64,
-                limit: crate::limits::MAX_STORED_VALUES as f64,
-            })?;
+/// States, outputs, samples and decimation of what a run records.
+pub(crate) type Sizes = (usize, usize, usize, usize);
+
+/// `v` with `len` values, none of them written twice by sizing and the run: kept values are
+/// overwritten by the run; new storage comes zeroed from the allocator (`vec![0.0; len]`:
+/// `calloc`, whose large blocks are fresh pages the system zeroes anyway — nothing written
+/// before the run writes it), the allocation tried first so that a failure is an error, not an
+/// abort. Only a vector that shrank within its capacity and grows back is filled first.
+fn size_for_run(what: &str, v: &mut Vec<f64>, len: usize) -> Result<()> {
+    if len <= v.len() {
+        v.truncate(len);
+    } else if len <= v.capacity() {
+        v.resize(len, 0.0);
+    } else {
+        *v = Vec::new();
+        let mut probe: Vec<f64> = Vec::new();
+        probe.try_reserve_exact(len).map_err(|_| Error::TooLarge {
+            what: format!("{what} of the response (the allocation failed: not enough memory)"),
+            requested: len as f64,
+            limit: crate::limits::MAX_STORED_VALUES as f64,
+        })?;
+        drop(probe);
+        *v = vec![0.0; len];
     }
-    v.resize(len, 0.0);
     Ok(())
 }
 
 impl Response {
-    /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations)
-    /// and returns a recorder writing into it. The sizes were checked against
-    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) by the caller; an allocation
-    /// the machine cannot provide is an error.
-    pub(crate) fn recorder(
+    /// Sizes the storage for `ns` samples of `n` states and `p` outputs (keeping allocations,
+    /// never writing twice what the run writes: see [`size_for_run`]) and runs `fill` with a recorder writing
+    /// into it. Samples a failed run did not record are NaN. The sizes were checked against
+    /// [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) first.
+    ///
+    /// # Errors
+    /// `fill`'s error; [`Error::TooLarge`] beyond the limit or when the allocation fails; [`Error::NonFinite`]
+    /// for the first output sample that is not finite.
+    pub(crate) fn record_with(
         &mut self,
-        n: usize,
-        p: usize,
-        ns: usize,
-        every: usize,
-    ) -> Result<Recorder<'_>> {
-        self.n_states = n;
-        self.n_outputs = p;
-        self.n_samples = 0;
+        sizes: Sizes,
+        fill: impl FnOnce(&mut Recorder<'_>) -> Result<()>,
+    ) -> Result<()> {
+        self.prepare(sizes)?;
+        // the recorder a local of this function (not in an array handed to a closure, as in
+        // record_many), so the compiler keeps its fields in registers in the stepping loop
+        let mut rec = Recorder::on(self, sizes);
+        let status = fill(&mut rec);
+        rec.fill_rest();
+        self.n_samples = sizes.2;
+        status?;
+        self.check_outputs()
+    }
+
+    /// Sizes the storage of a run recording `sizes` (see [`size_for_run`]), no samples until
+    /// the run is done.
+    ///
+    /// # Errors
+    /// [`Error::TooLarge`] beyond [`MAX_STORED_VALUES`](crate::limits::MAX_STORED_VALUES) or
+    /// when the allocation fails.
+    fn prepare(&mut self, (n, p, ns, _): Sizes) -> Result<()> {
+        // no samples until filled (if the run panics, no samples are left)
+        (self.n_states, self.n_outputs, self.n_samples) = (n, p, 0);
         self.step_of = None;
-        try_resize("times", &mut self.t, ns)?;
-        try_resize("states", &mut self.x, n * ns)?;
-        try_resize("outputs", &mut self.y, p * ns)?;
-        self.n_samples = ns;
-        Ok(Recorder {
-            t: &mut self.t,
-            x: &mut self.x,
-            y: &mut self.y,
-            ns,
-            j: 0,
-            every,
-            bad_output: false,
-        })
+        crate::limits::check_storage(
+            &format!("values the run would store ({ns} samples of t, {n} states and {p} outputs)"),
+            ns as f64 * (1 + n + p) as f64,
+        )?;
+        size_for_run("times", &mut self.t, ns)?;
+        size_for_run("states", &mut self.x, n * ns)?;
+        size_for_run("outputs", &mut self.y, p * ns)
+    }
+
+    /// [`record_with`](Self::record_with) for several responses at once (`sizes(i)` those
+    /// of `responses[i]`, `recs[i]` writing into it, `fill` one result each).
+    pub(crate) fn record_many(
+        responses: &mut [Response],
+        sizes: impl Fn(usize) -> Sizes,
+        fill: impl FnOnce(&mut [Recorder<'_>]) -> Vec<Result<()>>,
+    ) -> Vec<Result<()>> {
+        let count = responses.len();
+        for (i, r) in responses.iter_mut().enumerate() {
+            if let Err(e) = r.prepare(sizes(i)) {
+                return vec![Err(e); count];
+            }
+        }
+        let mut status = if let [one] = responses {
+            let mut recs = [Recorder::on(one, sizes(0))];
+            let out = fill(&mut recs);
+            recs[0].fill_rest();
+            out
+        } else {
+            let mut recs: Vec<Recorder<'_>> = (responses.iter_mut().enumerate())
+                .map(|(i, r)| Recorder::on(r, sizes(i)))
+                .collect();
+            let out = fill(&mut recs);
+            for rec in &mut recs {
+                rec.fill_rest();
+            }
+            out
+        };
+        status.resize_with(count, || Ok(()));
+        for (i, (r, st)) in responses.iter_mut().zip(&mut status).enumerate() {
+            r.n_samples = sizes(i).2;
+            if st.is_ok() {
+                *st = r.check_outputs();
+            }
+        }
+        status
+    }
+
+    /// The first output sample that is not finite, as an error naming its index and time (a
+    /// NaN input through D, a NaN or overflowing user `outputs`). One pass over the outputs
+    /// after the run, branch-free while they are finite (it vectorises), instead of a test in
+    /// every recorded sample; the exact sample is then found in the stored values.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for the first non-finite output sample.
+    fn check_outputs(&self) -> Result<()> {
+        if all_finite(&self.y) {
+            return Ok(());
+        }
+        let ns = self.n_samples;
+        for j in 0..ns {
+            for i in 0..self.n_outputs {
+                let v = self.y[i * ns + j];
+                if !v.is_finite() {
+                    return Err(non_finite_output(i, self.t[j], v));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Sample times.

@@ -238,7 +238,7 @@ pub(crate) fn check_dims(n: usize, m: usize, input_len: usize, x0: &[f64]) -> Re
 }
 
 /// Checks that the input is finite at `t`.
-fn check_input_at<I: Input + ?Sized>(input: &I, m: usize, t: f64) -> Result<()> {
+pub(crate) fn check_input_at<I: Input + ?Sized>(input: &I, m: usize, t: f64) -> Result<()> {
     let mut u = [0.0; 8];
     let mut heap;
     let u: &mut [f64] = if m <= u.len() {
@@ -260,7 +260,12 @@ fn check_input_at<I: Input + ?Sized>(input: &I, m: usize, t: f64) -> Result<()> 
 
 /// A run that diverged because its input stopped being finite says so: the input is sampled
 /// again at the times of the step that diverged.
-fn blame_the_input<I: Input + ?Sized>(e: Error, input: &I, m: usize, grid: &Grid) -> Error {
+pub(crate) fn blame_the_input<I: Input + ?Sized>(
+    e: Error,
+    input: &I,
+    m: usize,
+    grid: &Grid,
+) -> Error {
     if let Error::Diverged { step, .. } = e
         && step > 0
     {

@@ -33,6 +33,29 @@ impl RunRk4 for StateSpace {
         }
         lti::run(self, start.input, start.x0, start.grid, sink)
     }
+    fn group_width(&self) -> usize {
+        if self.is_discrete() {
+            // its own recursion, one variant at a time
+            1
+        } else {
+            lti::group_width(self.n_states())
+        }
+    }
+    fn run_rk4_group<I: Input + ?Sized, K: Sink>(
+        systems: &[&Self],
+        starts: &[Start<'_, I>],
+        sinks: &mut [K],
+        status: &mut [Result<()>],
+    ) {
+        if systems.iter().any(|s| s.is_discrete()) {
+            // difference equations run their own recursion, one variant at a time
+            for (((s, start), sink), st) in systems.iter().zip(starts).zip(sinks).zip(status) {
+                *st = s.run_rk4(*start, sink);
+            }
+            return;
+        }
+        lti::run_group(systems, starts, sinks, status)
+    }
     fn modes_matrix<I: Input + ?Sized>(&self, _x0: &[f64], _input: &I) -> ModesMatrix<'_> {
         Some(Cow::Borrowed(self.a()))
     }

@@ -22,4 +22,6 @@ mod display;
 mod hostile;
 mod hostile_props;
 mod inputs;
+mod lanes;
 mod reference;
+mod rounding;

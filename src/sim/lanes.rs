@@ -1,0 +1,756 @@
+//! The fixed-size LTI stepper: `L` variants of one size (`N` states, known at compile time)
+//! stepped in lockstep, structure of arrays (`[state][lane]`), so each operation of a step
+//! is one operation over the lanes and the compiler vectorises it. A single run is the same
+//! stepper with one lane, so a variant in a lane group gives the numbers of its single run,
+//! bit for bit: every lane does the same operations in the same order.
+//!
+//! # The step in split form
+//! With `P = M − I` (computed directly by the stage kernel, see [`LtiPropagator`]) and
+//! `g = N0 u(t) + N1 u(t + h/2) + N2 u(t + h)` the RK4 step is the increment
+//! `x⁺ = x + P x + g`. The state is kept as a sum `x = X + x̃` of a part `X` that changes
+//! every [`FOLD_EVERY`] steps only and a small part `x̃` that takes the increments:
+//! ```text
+//! x̃⁺ = P x̃ + ((g + q) + x̃),    q = P X   (computed when X changes)
+//! ```
+//! Every [`FOLD_EVERY`] steps `X` absorbs `x̃` exactly (`X + x̃ = X' + x̃'` by Knuth's two-sum)
+//! and `q` is recomputed. The folds of a lane are counted from the step its state leaves
+//! exact rest (`x = 0`, if it starts there), so a run from rest whose input starts later is
+//! the earlier run shifted, to the bit (what exact delays of whole steps rely on); each lane
+//! of a group keeps its own count. The increments are rounded at the scale of `x̃` — a few steps' worth
+//! of change — instead of the scale of `x`, so long runs with small steps do not drift by
+//! rounding (the step as `x⁺ = M x + …` loses the digits of `hA` in `M`'s entries near 1, the
+//! plain increment form rounds at `|x|` every step); and the step costs the same as `M x + g`
+//! on the critical path: `x̃` joins the sum as a leaf next to `g + q`, not after it. The
+//! sum over `j` of `P_ij x̃_j` and that leaf is a fixed tree (up to four partial sums of every
+//! fourth column, then pairs), the same in every lane.
+//!
+//! A held input (the driver says so) computes `g` once with `u(t) = u(t + h/2) = u(t + h)`:
+//! the numbers of the general step with equal samples, one input term a step.
+//!
+//! [`LtiPropagator`]: super::lti::LtiPropagator
+
+use nalgebra::DMatrix;
+
+use super::driver::{Schedule, Stepper, fail_now, times};
+use super::grid::Grid;
+use super::input::Input;
+use super::plumbing::Sink;
+use crate::error::Result;
+
+/// Steps between two folds of the small part of the state into the large one (the small
+/// part then holds at most this many increments, so its rounding stays that many times
+/// below the state's; a fold costs a matrix–vector product).
+pub(crate) const FOLD_EVERY: usize = 64;
+
+/// Largest number of states run by the fixed-size stepper.
+pub(crate) const MAX_FIXED_N: usize = 16;
+
+/// `a + b = s + e` exactly, `s = fl(a + b)` (Knuth's two-sum, any order of magnitudes).
+#[inline(always)]
+pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// Where a lane's input samples come from: the input the driver hands the stepper (a single
+/// run), or the lane's own input (a lane group).
+pub(crate) trait Sampler {
+    /// Writes lane `lane`'s `u(t)` into `u`; `input` is the driver's.
+    fn eval<I: Input + ?Sized>(&self, lane: usize, input: &I, t: f64, u: &mut [f64]);
+}
+
+/// Samples the driver's input (a single run, one lane).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Driven;
+
+impl Sampler for Driven {
+    #[inline(always)]
+    fn eval<I: Input + ?Sized>(&self, _lane: usize, input: &I, t: f64, u: &mut [f64]) {
+        input.eval(t, u);
+    }
+}
+
+/// The inputs of the lanes of a group (the same signal for all, or one each). As an
+/// [`Input`] it is what the driver plans held segments with: constant while every lane's is.
+pub(crate) struct PerLane<'a, J: ?Sized, const L: usize> {
+    /// lane `l`'s input
+    pub inputs: [&'a J; L],
+    /// whether all lanes share one input
+    pub shared: bool,
+}
+
+impl<J: ?Sized, const L: usize> Clone for PerLane<'_, J, L> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<J: ?Sized, const L: usize> Copy for PerLane<'_, J, L> {}
+
+impl<J: Input + ?Sized, const L: usize> Sampler for PerLane<'_, J, L> {
+    #[inline(always)]
+    fn eval<I: Input + ?Sized>(&self, lane: usize, _input: &I, t: f64, u: &mut [f64]) {
+        self.inputs[lane].eval(t, u);
+    }
+}
+
+impl<J: Input + ?Sized, const L: usize> Input for PerLane<'_, J, L> {
+    fn n_inputs(&self) -> usize {
+        self.inputs[0].n_inputs()
+    }
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        self.inputs[0].eval(t, u);
+    }
+    fn constant_until(&self, t: f64) -> f64 {
+        if self.shared {
+            return self.inputs[0].constant_until(t);
+        }
+        self.inputs
+            .iter()
+            .map(|i| i.constant_until(t))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The matrices of one lane: `M − I`, `N0`, `N1`, `N2` of its propagator, `C`, `D` of its
+/// model, and its initial state.
+pub(crate) struct LaneParts<'a> {
+    pub mi: &'a DMatrix<f64>,
+    pub n0: &'a DMatrix<f64>,
+    pub n1: &'a DMatrix<f64>,
+    pub n2: &'a DMatrix<f64>,
+    pub c: &'a DMatrix<f64>,
+    pub d: &'a DMatrix<f64>,
+    pub x0: &'a [f64],
+}
+
+/// The state of a lane group (what a replay restores).
+#[derive(Clone, Copy)]
+struct State<const N: usize, const L: usize> {
+    /// the large part `X` of the state
+    xhi: [[f64; L]; N],
+    /// the small part `x̃`
+    xlo: [[f64; L]; N],
+    /// `q = P X`
+    q: [[f64; L]; N],
+    /// `g + q` of a held input
+    gq: [[f64; L]; N],
+    /// steps done
+    steps: usize,
+    /// the step after which lane `l` folds next, and the earliest of them
+    fold_at: [usize; L],
+    next_fold: usize,
+    /// lanes still exactly at rest since the start (their fold count has not begun)
+    resting: [bool; L],
+    any_resting: bool,
+}
+
+/// The fixed-size stepper of `L` lanes of `N` states (module docs). Inputs and outputs are
+/// any number (their terms are off the critical path of a step).
+pub(crate) struct Lanes<const N: usize, const L: usize, S> {
+    /// `P = M − I`, `[column j][row i][lane]`
+    p: [[[f64; L]; N]; N],
+    /// columns of `N0`, `N1`, `N2`, one per input: `[input j][row i][lane]`
+    n0: Vec<[[f64; L]; N]>,
+    n1: Vec<[[f64; L]; N]>,
+    n2: Vec<[[f64; L]; N]>,
+    /// rows of `C`, one per output: `[output r][state j][lane]`
+    c: Vec<[[f64; L]; N]>,
+    /// `D`, `[output r · m + input j][lane]`
+    d: Vec<[f64; L]>,
+    m: usize,
+    /// `g` of a held input, and its `D u`
+    g: [[f64; L]; N],
+    du: Vec<[f64; L]>,
+    st: State<N, L>,
+    saved: State<N, L>,
+    /// the input samples at the start, middle and end of a step, `[input j][lane]`
+    u0: Vec<[f64; L]>,
+    um: Vec<[f64; L]>,
+    u1: Vec<[f64; L]>,
+    saved_u0: Vec<[f64; L]>,
+    /// one lane's input samples, state and outputs (scratch)
+    ubuf: Vec<f64>,
+    x_out: [f64; N],
+    y_out: Vec<f64>,
+    /// lanes still recorded (real lanes that did not fail)
+    live: [bool; L],
+    sampler: S,
+}
+
+impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
+    /// The stepper of `parts.len()` lanes (at most `L`; lanes past them repeat the first and
+    /// are not recorded). Sizes are the caller's guarantee: `N` states, equal inputs and
+    /// outputs in every lane.
+    pub(crate) fn new(parts: &[LaneParts<'_>], sampler: S) -> Self {
+        let first = &parts[0];
+        let (m, p) = (first.n0.ncols(), first.c.nrows());
+        let lane = |l: usize| &parts[l.min(parts.len() - 1)];
+        let mut st = State {
+            xhi: std::array::from_fn(|i| std::array::from_fn(|l| lane(l).x0[i])),
+            xlo: [[0.0; L]; N],
+            q: [[0.0; L]; N],
+            gq: [[0.0; L]; N],
+            steps: 0,
+            fold_at: [FOLD_EVERY; L],
+            next_fold: FOLD_EVERY,
+            resting: std::array::from_fn(|l| lane(l).x0.iter().all(|v| *v == 0.0)),
+            any_resting: false,
+        };
+        st.any_resting = st.resting.iter().any(|r| *r);
+        let pm: [[[f64; L]; N]; N] = std::array::from_fn(|j| {
+            std::array::from_fn(|i| std::array::from_fn(|l| lane(l).mi[(i, j)]))
+        });
+        let cols = |which: usize| -> Vec<[[f64; L]; N]> {
+            let mat = |l: usize| match which {
+                0 => lane(l).n0,
+                1 => lane(l).n1,
+                _ => lane(l).n2,
+            };
+            (0..m)
+                .map(|j| std::array::from_fn(|i| std::array::from_fn(|l| mat(l)[(i, j)])))
+                .collect()
+        };
+        let g = [[0.0; L]; N];
+        fold(&pm, &g, &mut st, [true; L]);
+        Lanes {
+            p: pm,
+            n0: cols(0),
+            n1: cols(1),
+            n2: cols(2),
+            c: (0..p)
+                .map(|r| std::array::from_fn(|j| std::array::from_fn(|l| lane(l).c[(r, j)])))
+                .collect(),
+            d: (0..p * m)
+                .map(|rj| std::array::from_fn(|l| lane(l).d[(rj / m, rj % m)]))
+                .collect(),
+            m,
+            g,
+            du: vec![[0.0; L]; p],
+            st,
+            saved: st,
+            u0: vec![[0.0; L]; m],
+            um: vec![[0.0; L]; m],
+            u1: vec![[0.0; L]; m],
+            saved_u0: vec![[0.0; L]; m],
+            ubuf: vec![0.0; m],
+            x_out: [0.0; N],
+            y_out: vec![0.0; p],
+            live: std::array::from_fn(|l| l < parts.len()),
+            sampler,
+        }
+    }
+
+    /// `g = Σ_j ((N0_j u0_j + N1_j um_j) + N2_j u1_j)` of the samples `u0`, `um`, `u1`.
+    #[inline(always)]
+    fn input_term(&self, u0: &[[f64; L]], um: &[[f64; L]], u1: &[[f64; L]]) -> Cols<N, L> {
+        let mut g = [[0.0; L]; N];
+        for j in 0..self.m {
+            let t = add(
+                &add(&scale(&self.n0[j], &u0[j]), &scale(&self.n1[j], &um[j])),
+                &scale(&self.n2[j], &u1[j]),
+            );
+            g = if j == 0 { t } else { add(&g, &t) };
+        }
+        g
+    }
+
+    /// `D u` of the samples `u` into `du`.
+    #[inline(always)]
+    fn feedthrough(d: &[[f64; L]], m: usize, u: &[[f64; L]], du: &mut [[f64; L]]) {
+        for (r, dr) in du.iter_mut().enumerate() {
+            for l in 0..L {
+                let mut acc = 0.0;
+                for (k, uk) in u.iter().enumerate() {
+                    let t = d[r * m + k][l] * uk[l];
+                    acc = if k == 0 { t } else { acc + t };
+                }
+                dr[l] = acc;
+            }
+        }
+    }
+
+    /// Samples every lane's input at `t` into `u` (`[input][lane]`).
+    #[inline(always)]
+    fn sample<I: Input + ?Sized>(
+        sampler: &S,
+        ubuf: &mut [f64],
+        input: &I,
+        t: f64,
+        u: &mut [[f64; L]],
+    ) {
+        for l in 0..L {
+            sampler.eval(l, input, t, ubuf);
+            for (uj, v) in u.iter_mut().zip(ubuf.iter()) {
+                uj[l] = *v;
+            }
+        }
+    }
+
+    /// A general step of `st` with the samples in `u0`, `um`, `u1` (then `u0 ← u1`).
+    #[inline(always)]
+    fn general_step(&mut self, st: &mut State<N, L>) {
+        let gq = add(&self.input_term(&self.u0, &self.um, &self.u1), &st.q);
+        st.xlo = kernel(&self.p, &st.xlo, &gq);
+        after_step(&self.p, &self.g, st);
+        std::mem::swap(&mut self.u0, &mut self.u1);
+    }
+
+    /// A held step of `st`.
+    #[inline(always)]
+    fn held_step(&self, st: &mut State<N, L>) {
+        st.xlo = kernel(&self.p, &st.xlo, &st.gq);
+        after_step(&self.p, &self.g, st);
+    }
+
+    /// Hands the live lanes' samples of `st` (with `D u` in `du`) to `sink`.
+    #[inline(always)]
+    fn record_from<K: Sink>(&mut self, st: &State<N, L>, du: &[[f64; L]], sink: &mut K, t: f64) {
+        for l in 0..L {
+            if self.live[l] {
+                let x: [f64; N] = std::array::from_fn(|i| st.xhi[i][l] + st.xlo[i][l]);
+                if let ([row], [d]) = (&self.c[..], du) {
+                    // one output (the common case): sizes known to the compiler
+                    let mut acc = row[0][l] * x[0];
+                    for j in 1..N {
+                        acc += row[j][l] * x[j];
+                    }
+                    sink.record_lane(l, t, &x, &[acc + d[l]]);
+                    continue;
+                }
+                let (c, y_out) = (&self.c, &mut self.y_out);
+                for r in 0..y_out.len().min(c.len()).min(du.len()) {
+                    let row = &c[r];
+                    let mut acc = row[0][l] * x[0];
+                    for j in 1..N {
+                        acc += row[j][l] * x[j];
+                    }
+                    y_out[r] = acc + du[r][l];
+                }
+                sink.record_lane(l, t, &x, y_out);
+            }
+        }
+    }
+
+    /// Records `st` with the kept sample `u0` (its `D u` computed now).
+    #[inline(always)]
+    fn record_general<K: Sink>(&mut self, st: &State<N, L>, sink: &mut K, t: f64) {
+        let mut du = std::mem::take(&mut self.du);
+        Self::feedthrough(&self.d, self.m, &self.u0, &mut du);
+        self.record_from(st, &du, sink, t);
+        self.du = du;
+    }
+
+    /// Every lane's `u(t)` of a model with one input.
+    #[inline(always)]
+    fn sample_one<I: Input + ?Sized>(&self, input: &I, t: f64) -> [f64; L] {
+        std::array::from_fn(|l| {
+            let mut u = [0.0];
+            self.sampler.eval(l, input, t, &mut u);
+            u[0]
+        })
+    }
+
+    /// [`run_steps`](Stepper::run_steps) of general (not held) steps of a model with one
+    /// input: the samples and the input columns in local variables of sizes the compiler
+    /// knows (the general loop keeps them in vectors of any length: 570 instead of 350
+    /// instructions a step for the dc motor under a sine, callgrind). The same operations in
+    /// the same order as [`general_step`](Self::general_step) and
+    /// [`record_general`](Self::record_general) with `m = 1`, so the same numbers.
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn smooth_one_input<I: Input + ?Sized, K: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        mut rec: Option<(&mut Schedule, &mut K)>,
+        mut check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool {
+        let mut st = self.st;
+        let mut xlo = st.xlo;
+        let (n0, n1, n2) = (self.n0[0], self.n1[0], self.n2[0]);
+        let mut u0 = self.u0[0];
+        let mut du = std::mem::take(&mut self.du);
+        for j in k..end {
+            let (_, tm, t1) = times(grid, dt, j);
+            let um = self.sample_one(input, tm);
+            let u1 = self.sample_one(input, t1);
+            let g = add(&add(&scale(&n0, &u0), &scale(&n1, &um)), &scale(&n2, &u1));
+            xlo = kernel(&self.p, &xlo, &add(&g, &st.q));
+            u0 = u1;
+            st.steps += 1;
+            if st.any_resting || st.steps == st.next_fold {
+                st.xlo = xlo;
+                bookkeeping(&self.p, &self.g, &mut st);
+                xlo = st.xlo;
+            }
+            if let Some((status, live)) = check.as_mut()
+                && any_bad(&self.live, &st.xhi, &xlo)
+            {
+                // the slow path: everything back into `self` for the driver
+                st.xlo = xlo;
+                self.st = st;
+                self.u0[0] = u0;
+                self.du = std::mem::take(&mut du);
+                if fail_now(self, grid, status, live, j) && **live == 0 {
+                    return true;
+                }
+                du = std::mem::take(&mut self.du);
+            }
+            if let Some((schedule, sink)) = rec.as_mut()
+                && j + 1 == schedule.next
+            {
+                st.xlo = xlo;
+                for (dr, d) in du.iter_mut().zip(&self.d) {
+                    *dr = std::array::from_fn(|l| d[l] * u0[l]);
+                }
+                self.record_from(&st, &du, *sink, t1);
+                schedule.advance();
+            }
+        }
+        st.xlo = xlo;
+        self.st = st;
+        self.u0[0] = u0;
+        self.du = du;
+        false
+    }
+
+    /// One lane's state, materialised into `out`.
+    fn state_into(&self, l: usize, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.st.xhi[i][l] + self.st.xlo[i][l];
+        }
+    }
+
+    /// One general step of every lane with the given samples (a single run stepped from
+    /// outside).
+    pub(crate) fn advance_with(&mut self, u0: &[f64], um: &[f64], u1: &[f64]) {
+        for (dst, src) in [(&mut self.u0, u0), (&mut self.um, um), (&mut self.u1, u1)] {
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d = [*s; L];
+            }
+        }
+        let mut st = self.st;
+        self.general_step(&mut st);
+        self.st = st;
+    }
+
+    /// `C x + D u` of lane 0 at its current state, for the given input.
+    pub(crate) fn output_into(&mut self, u: &[f64], y: &mut [f64]) {
+        let uu: Vec<[f64; L]> = Vec::new();
+        let mut um = std::mem::replace(&mut self.um, uu);
+        for (d, s) in um.iter_mut().zip(u) {
+            *d = [*s; L];
+        }
+        let mut du = std::mem::take(&mut self.du);
+        Self::feedthrough(&self.d, self.m, &um, &mut du);
+        let mut x = [0.0; N];
+        self.state_into(0, &mut x);
+        for ((yr, row), dr) in y.iter_mut().zip(&self.c).zip(&du) {
+            let mut acc = row[0][0] * x[0];
+            for j in 1..N {
+                acc += row[j][0] * x[j];
+            }
+            *yr = acc + dr[0];
+        }
+        self.du = du;
+        self.um = um;
+    }
+
+    /// Lane 0's state, materialised.
+    pub(crate) fn state_of_first(&mut self) -> &[f64] {
+        let mut x = [0.0; N];
+        self.state_into(0, &mut x);
+        self.x_out = x;
+        &self.x_out
+    }
+}
+
+/// `N` rows of `L` lanes: a column of a matrix, or a vector, across the lanes.
+type Cols<const N: usize, const L: usize> = [[f64; L]; N];
+
+/// `a + b`, elementwise (over rows and lanes alike: one dimension for the vectoriser).
+#[inline(always)]
+fn add<const N: usize, const L: usize>(a: &Cols<N, L>, b: &Cols<N, L>) -> Cols<N, L> {
+    std::array::from_fn(|i| std::array::from_fn(|l| a[i][l] + b[i][l]))
+}
+
+/// `col · x`: the column `col` of every lane times that lane's scalar `x`.
+#[inline(always)]
+fn scale<const N: usize, const L: usize>(col: &Cols<N, L>, x: &[f64; L]) -> Cols<N, L> {
+    std::array::from_fn(|i| std::array::from_fn(|l| col[i][l] * x[l]))
+}
+
+/// `P x̃ + (gq + x̃)`, the new small part: up to four partial sums of the columns
+/// `j ≡ c (mod 4)` (each in increasing `j`), then pairs with the leaf `gq + x̃` (module docs).
+/// Whole columns at a time, so the same operations vectorise over the rows of one lane and
+/// over the lanes of a group.
+#[inline(always)]
+fn kernel<const N: usize, const L: usize>(
+    p: &[Cols<N, L>; N],
+    x: &Cols<N, L>,
+    gq: &Cols<N, L>,
+) -> Cols<N, L> {
+    let k = if N < 4 { N } else { 4 };
+    let part = |c: usize| part_sum(p, x, c, k);
+    let leaf = add(gq, x);
+    match k {
+        1 => add(&part(0), &leaf),
+        2 => add(&add(&part(0), &leaf), &part(1)),
+        3 => add(&add(&part(0), &part(2)), &add(&part(1), &leaf)),
+        _ => add(
+            &add(&add(&part(0), &part(3)), &part(2)),
+            &add(&part(1), &leaf),
+        ),
+    }
+}
+
+/// The partial sum `Σ P_j x_j` over the columns `j = c, c + k, c + 2k, …` (in increasing `j`)
+/// of [`kernel`]; a function of its own so it is inlined (a closure was not, measured).
+#[inline(always)]
+fn part_sum<const N: usize, const L: usize>(
+    p: &[Cols<N, L>; N],
+    x: &Cols<N, L>,
+    c: usize,
+    k: usize,
+) -> Cols<N, L> {
+    let mut s = scale(&p[c], &x[c]);
+    let mut j = c + k;
+    while j < N {
+        s = add(&s, &scale(&p[j], &x[j]));
+        j += k;
+    }
+    s
+}
+
+/// Whether a live lane's state `X + x̃` is not finite (branch-free over the lanes: one test a
+/// step when every lane is finite).
+#[inline(always)]
+fn any_bad<const N: usize, const L: usize>(
+    live: &[bool; L],
+    xhi: &Cols<N, L>,
+    xlo: &Cols<N, L>,
+) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    let mut bad = false;
+    for i in 0..N {
+        for l in 0..L {
+            bad |= live[l] & ((xhi[i][l] + xlo[i][l]).to_bits() & EXP == EXP);
+        }
+    }
+    bad
+}
+
+/// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, `g + q`.
+#[inline(always)]
+fn fold<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    g: &[[f64; L]; N],
+    st: &mut State<N, L>,
+    due: [bool; L],
+) {
+    for i in 0..N {
+        for (l, &d) in due.iter().enumerate() {
+            if d {
+                (st.xhi[i][l], st.xlo[i][l]) = two_sum(st.xhi[i][l], st.xlo[i][l]);
+            }
+        }
+    }
+    let mut q = [[0.0; L]; N];
+    for (col, xj) in p.iter().zip(&st.xhi) {
+        for (qi, pij) in q.iter_mut().zip(col) {
+            for l in 0..L {
+                qi[l] += pij[l] * xj[l];
+            }
+        }
+    }
+    for i in 0..N {
+        for l in 0..L {
+            if due[l] {
+                st.q[i][l] = q[i][l];
+                st.gq[i][l] = g[i][l] + q[i][l];
+            }
+        }
+    }
+}
+
+/// After a step: lanes at rest that still are restart their fold count, the others stop
+/// resting; the lanes whose count is up fold. (Inlined, as all of a step: a call inside the
+/// stepping loop would keep the state in memory instead of registers.)
+#[inline(always)]
+fn after_step<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    g: &[[f64; L]; N],
+    st: &mut State<N, L>,
+) {
+    st.steps += 1;
+    if st.any_resting || st.steps == st.next_fold {
+        bookkeeping(p, g, st);
+    }
+}
+
+/// The rare part of [`after_step`]: resting lanes and folds.
+#[inline(always)]
+fn bookkeeping<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    g: &[[f64; L]; N],
+    st: &mut State<N, L>,
+) {
+    if st.any_resting {
+        for l in 0..L {
+            if st.resting[l] {
+                if (0..N).all(|i| st.xlo[i][l] == 0.0) {
+                    st.fold_at[l] = st.steps + FOLD_EVERY;
+                } else {
+                    st.resting[l] = false;
+                }
+            }
+        }
+        st.any_resting = st.resting.iter().any(|r| *r);
+        st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
+    }
+    if st.steps == st.next_fold {
+        let due = std::array::from_fn(|l| st.fold_at[l] == st.steps);
+        for (f, d) in st.fold_at.iter_mut().zip(due) {
+            if d {
+                *f += FOLD_EVERY;
+            }
+        }
+        st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
+        fold(p, g, st, due);
+    }
+}
+
+impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
+    const ABSORBING: bool = true;
+    const HOLDS: bool = true;
+
+    #[inline(always)]
+    fn begin<I: Input + ?Sized>(&mut self, input: &I, t0: f64) {
+        Self::sample(&self.sampler, &mut self.ubuf, input, t0, &mut self.u0);
+    }
+    #[inline(always)]
+    fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, tm: f64, t1: f64, _dt: f64) {
+        Self::sample(&self.sampler, &mut self.ubuf, input, tm, &mut self.um);
+        Self::sample(&self.sampler, &mut self.ubuf, input, t1, &mut self.u1);
+        let mut st = self.st;
+        self.general_step(&mut st);
+        self.st = st;
+    }
+    fn hold(&mut self) {
+        self.g = self.input_term(&self.u0, &self.u0, &self.u0);
+        for i in 0..N {
+            for l in 0..L {
+                self.st.gq[i][l] = self.g[i][l] + self.st.q[i][l];
+            }
+        }
+        Self::feedthrough(&self.d, self.m, &self.u0, &mut self.du);
+    }
+    #[inline(always)]
+    fn advance_held<I: Input + ?Sized>(&mut self, _: &I, _: f64, _: f64, _: f64, _: f64) {
+        let mut st = self.st;
+        self.held_step(&mut st);
+        self.st = st;
+    }
+    fn save(&mut self) {
+        self.saved = self.st;
+        self.saved_u0.copy_from_slice(&self.u0);
+    }
+    fn restore(&mut self) {
+        self.st = self.saved;
+        self.u0.copy_from_slice(&self.saved_u0);
+    }
+    fn first_non_finite(&self) -> Option<usize> {
+        self.first_non_finite_in(0)
+    }
+    fn any_non_finite(&self) -> bool {
+        any_bad(&self.live, &self.st.xhi, &self.st.xlo)
+    }
+    fn first_non_finite_in(&self, l: usize) -> Option<usize> {
+        (0..N).find(|&i| !(self.st.xhi[i][l] + self.st.xlo[i][l]).is_finite())
+    }
+    fn drop_lane(&mut self, lane: usize) {
+        self.live[lane] = false;
+    }
+    fn record<K: Sink>(&mut self, sink: &mut K, t: f64) {
+        let st = self.st;
+        self.record_general(&st, sink, t);
+    }
+    #[inline(always)]
+    fn run_steps<const HELD: bool, I: Input + ?Sized, K: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        mut rec: Option<(&mut Schedule, &mut K)>,
+        mut check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool {
+        if !HELD && self.m == 1 {
+            return self.smooth_one_input(input, grid, dt, (k, end), rec, check);
+        }
+        // the driver's loop (`steps`), on a copy of the state in local variables (the small
+        // part x̃, the only one every step changes, as a value of its own); absorbing, so
+        // never checked inside
+        let mut st = self.st;
+        let mut xlo = st.xlo;
+        // D u of the held input (moved out of `self` for the loop; empty, unallocated, else)
+        let du = if HELD {
+            std::mem::take(&mut self.du)
+        } else {
+            Vec::new()
+        };
+        for j in k..end {
+            if HELD {
+                xlo = kernel(&self.p, &xlo, &st.gq);
+            } else {
+                let (_, tm, t1) = times(grid, dt, j);
+                Self::sample(&self.sampler, &mut self.ubuf, input, tm, &mut self.um);
+                Self::sample(&self.sampler, &mut self.ubuf, input, t1, &mut self.u1);
+                let gq = add(&self.input_term(&self.u0, &self.um, &self.u1), &st.q);
+                xlo = kernel(&self.p, &xlo, &gq);
+                std::mem::swap(&mut self.u0, &mut self.u1);
+            }
+            st.steps += 1;
+            if st.any_resting || st.steps == st.next_fold {
+                st.xlo = xlo;
+                bookkeeping(&self.p, &self.g, &mut st);
+                xlo = st.xlo;
+            }
+            if let Some((status, live)) = check.as_mut()
+                && any_bad(&self.live, &st.xhi, &xlo)
+            {
+                // the slow path: the state back into `self` for the driver's failure handling
+                st.xlo = xlo;
+                self.st = st;
+                if fail_now(self, grid, status, live, j) && **live == 0 {
+                    if HELD {
+                        self.du = du;
+                    }
+                    return true;
+                }
+            }
+            if let Some((schedule, sink)) = rec.as_mut()
+                && j + 1 == schedule.next
+            {
+                st.xlo = xlo;
+                // the sample's time, computed only for the samples kept
+                let (_, _, t1) = times(grid, dt, j);
+                if HELD {
+                    self.record_from(&st, &du, *sink, t1);
+                } else {
+                    self.record_general(&st, *sink, t1);
+                }
+                schedule.advance();
+            }
+        }
+        st.xlo = xlo;
+        if HELD {
+            self.du = du;
+        }
+        self.st = st;
+        false
+    }
+}
