@@ -30,7 +30,7 @@ use rayon::prelude::*;
 
 use super::grid::Grid;
 use super::plumbing::Method;
-use super::plumbing::{Sink, Start};
+use super::plumbing::{self, Sink, Start};
 use super::record::{NewResponse, Record};
 use super::response::non_finite_output;
 use super::simulator::{blame_the_input, check_dims, check_input_at};
@@ -422,10 +422,8 @@ impl<F: Fn(usize, f64, &[f64], &[f64])> Sink for Variant<'_, F> {
     }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
-        if self.bad.is_none()
-            && let Some(i) = y.iter().position(|v| !v.is_finite())
-        {
-            self.bad = Some((i, t, y[i]));
+        if self.bad.is_none() && plumbing::maybe_not_finite(y) {
+            self.bad = plumbing::first_not_finite(t, y);
         }
         (self.f)(self.i, t, x, y)
     }

@@ -25,7 +25,7 @@
 //! into a strict sink (a closure, which must not see a state past the divergence), are
 //! checked after every step, inside the stepping loop, before the step's sample.
 
-use super::grid::Grid;
+use super::grid::{Grid, index_f64};
 use super::input::Input;
 use super::plumbing::Sink;
 use crate::error::{Error, Result};
@@ -140,11 +140,11 @@ pub(crate) fn drive<K: Stepper, I: Input + ?Sized, S: Sink>(
 /// The times of step `j`: `(t, t + dt/2, t1)`.
 #[inline(always)]
 pub(crate) fn times(grid: &Grid, dt: f64, j: usize) -> (f64, f64, f64) {
-    let t = grid.t0 + j as f64 * dt;
+    let t = grid.t0 + index_f64(j) * dt;
     let t1 = if j + 1 == grid.n_steps {
         grid.t_end
     } else {
-        grid.t0 + (j + 1) as f64 * dt
+        grid.t0 + index_f64(j + 1) * dt
     };
     (t, t + 0.5 * dt, t1)
 }
@@ -192,6 +192,12 @@ pub(crate) struct Schedule {
 }
 
 impl Schedule {
+    /// Steps between two recorded samples (1: every step is recorded).
+    #[inline(always)]
+    pub(crate) fn every(&self) -> usize {
+        self.every
+    }
+
     /// Moves on after recording sample `next`.
     #[inline(always)]
     pub(crate) fn advance(&mut self) {
@@ -375,11 +381,11 @@ fn drive_each_step<K: Stepper, I: Input + ?Sized, S: Sink>(
     let every = sink.every().max(1);
     let mut countdown = every;
     for k in 0..n_steps {
-        let t = t0 + k as f64 * dt;
+        let t = t0 + index_f64(k) * dt;
         let t1 = if k + 1 == n_steps {
             grid.t_end
         } else {
-            t0 + (k + 1) as f64 * dt
+            t0 + index_f64(k + 1) * dt
         };
         stepper.advance(input, t, t + 0.5 * dt, t1, dt);
         if let Some(state) = stepper.first_non_finite() {

@@ -209,7 +209,7 @@ impl Grid {
         if k >= self.n_steps {
             self.t_end
         } else {
-            self.t0 + k as f64 * self.dt()
+            self.t0 + index_f64(k) * self.dt()
         }
     }
 
@@ -219,4 +219,14 @@ impl Grid {
         let (n, every) = (self.n_steps, every.max(1));
         n / every + 1 + usize::from(!n.is_multiple_of(every))
     }
+}
+
+/// A step index as `f64`: the value of `k as f64` for every `k` below 2⁶³ (a grid has at most
+/// [`MAX_STEPS`] steps), converted through `i64` — one instruction on x86-64, where the
+/// conversion of an unsigned integer takes five without AVX-512 (callgrind: 4 of a step's
+/// instructions where a run computes the time of every step).
+#[inline(always)]
+pub(crate) fn index_f64(k: usize) -> f64 {
+    debug_assert!(k < 1 << 63);
+    k as i64 as f64
 }

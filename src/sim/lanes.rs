@@ -307,7 +307,8 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
     #[inline(always)]
     fn record_from<K: Sink>(&mut self, st: &State<N, L>, du: &[[f64; L]], sink: &mut K, t: f64) {
         for l in 0..L {
-            if self.live[l] {
+            // (one lane: a single run, which ends when its lane fails)
+            if L == 1 || self.live[l] {
                 let x: [f64; N] = std::array::from_fn(|i| st.xhi[i][l] + st.xlo[i][l]);
                 if let ([row], [d]) = (&self.c[..], du) {
                     // one output (the common case): sizes known to the compiler
@@ -415,6 +416,58 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         self.u0[0] = u0;
         self.du = du;
         false
+    }
+
+    /// [`run_steps`](Stepper::run_steps) of held steps, nothing checked inside, samples kept
+    /// sparsely (not every step): the steps between two events (a fold, a sample, the
+    /// block's end) are the kernel alone, without the step count, the fold test or the
+    /// schedule in the loop (callgrind, a batch of dc motors in 4 lanes: 20 instead of 27
+    /// instructions a variant-step). The same operations in the same order as the general
+    /// loop, so the same numbers.
+    #[inline(always)]
+    fn held_sparse<K: Sink>(
+        &mut self,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        mut rec: Option<(&mut Schedule, &mut K)>,
+    ) {
+        let mut st = self.st;
+        let mut xlo = st.xlo;
+        let du = std::mem::take(&mut self.du);
+        let mut j = k;
+        while j < end {
+            if !st.any_resting {
+                let next_event = rec.as_ref().map_or(end, |(s, _)| s.next.min(end));
+                let free = next_event
+                    .saturating_sub(j + 1)
+                    .min((st.next_fold - st.steps).saturating_sub(1));
+                for _ in 0..free {
+                    xlo = kernel(&self.p, &xlo, &st.gq);
+                }
+                st.steps += free;
+                j += free;
+            }
+            xlo = kernel(&self.p, &xlo, &st.gq);
+            st.steps += 1;
+            if st.any_resting || st.steps == st.next_fold {
+                st.xlo = xlo;
+                bookkeeping(&self.p, &self.g, &mut st);
+                xlo = st.xlo;
+            }
+            if let Some((schedule, sink)) = rec.as_mut()
+                && j + 1 == schedule.next
+            {
+                st.xlo = xlo;
+                let (_, _, t1) = times(grid, dt, j);
+                self.record_from(&st, &du, *sink, t1);
+                schedule.advance();
+            }
+            j += 1;
+        }
+        st.xlo = xlo;
+        self.du = du;
+        self.st = st;
     }
 
     /// One lane's state, materialised into `out`.
@@ -525,22 +578,32 @@ fn part_sum<const N: usize, const L: usize>(
     s
 }
 
-/// Whether a live lane's state `X + x̃` is not finite (branch-free over the lanes: one test a
-/// step when every lane is finite).
+/// Whether a live lane's state `X + x̃` may not be finite: the quick test of a step, branch-free
+/// over the lanes. Each lane's sum `s = Σ_i x_i` is finite when every `x_i` is, so `s − s` is
+/// 0, and NaN when some `x_i` is ±∞ or NaN; the lanes' `s − s` summed are 0 or NaN. A false
+/// alarm (a sum of finite states that overflows, beyond 1e308) only sends the step to the
+/// exact test per state of the callers ([`fail_now`]). Arithmetic instead of a test of the
+/// exponent bits per state, which moves every value into an integer register: 14 instead of 28
+/// instructions a step for the dc motor (callgrind).
 #[inline(always)]
+#[allow(clippy::eq_op)] // s − s is the test (0 or NaN)
 fn any_bad<const N: usize, const L: usize>(
     live: &[bool; L],
     xhi: &Cols<N, L>,
     xlo: &Cols<N, L>,
 ) -> bool {
-    const EXP: u64 = 0x7ff0_0000_0000_0000;
-    let mut bad = false;
+    let mut s = [0.0; L];
     for i in 0..N {
         for l in 0..L {
-            bad |= live[l] & ((xhi[i][l] + xlo[i][l]).to_bits() & EXP == EXP);
+            s[l] += xhi[i][l] + xlo[i][l];
         }
     }
-    bad
+    let mut d = 0.0;
+    for l in 0..L {
+        // (one lane: a single run, which ends when its lane fails)
+        d += if L == 1 || live[l] { s[l] - s[l] } else { 0.0 };
+    }
+    d != 0.0
 }
 
 /// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, `g + q`.
@@ -690,6 +753,10 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
     ) -> bool {
         if !HELD && self.m == 1 {
             return self.smooth_one_input(input, grid, dt, (k, end), rec, check);
+        }
+        if HELD && check.is_none() && rec.as_ref().is_none_or(|(s, _)| s.every() > 1) {
+            self.held_sparse(grid, dt, (k, end), rec);
+            return false;
         }
         // the driver's loop (`steps`), on a copy of the state in local variables (the small
         // part x̃, the only one every step changes, as a value of its own); absorbing, so

@@ -383,7 +383,10 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
 /// Lanes a group of `n`-state models runs in: as many as fill the vector registers the build
 /// targets (8 f64 with AVX-512, else 4 — two SSE2 or one AVX register a row — for up to 4
 /// states, where a single run leaves the core mostly idle; 4 above, where one lane already has
-/// several independent sums). The numbers do not depend on it.
+/// several independent sums). Measured with the default target (dc motor, 1 thread, best of
+/// 6): 1.48 ns a variant-step with 4 lanes, 1.54 with 8 (fewer instructions, 23 instead of
+/// 27 a variant-step, but the 16 SSE2 registers no longer hold a step's temporaries). The
+/// numbers do not depend on it.
 pub(crate) const fn lanes_for(n: usize) -> usize {
     if cfg!(target_feature = "avx512f") && n <= 4 {
         8
@@ -398,6 +401,7 @@ pub(crate) const fn lanes_for(n: usize) -> usize {
 /// that size already has 16 independent row sums), so above this size variants run alone,
 /// several a task, each on the fixed-size stepper.
 const MAX_LANE_N: usize = 4;
+const _: () = assert!(MAX_LANE_N == 4, "run_group instantiates the sizes 1..=4");
 
 /// The lane width of a group of `n`-state models (1: they run alone).
 pub(crate) fn group_width(n: usize) -> usize {
@@ -448,17 +452,25 @@ pub(crate) fn run_group<I: Input + ?Sized, K: Sink>(
             .collect();
         let (group, sinks, status) = (&starts[i..j], &mut sinks[i..j], &mut status[i..j]);
         let shared = group.iter().all(|s| std::ptr::eq(s.input, group[0].input));
-        with_fixed_size!(n,
-            N => {
-                const L: usize = lanes_for(N);
+        macro_rules! group {
+            ($N:literal) => {{
+                const L: usize = lanes_for($N);
                 let inputs = PerLane::<I, L> {
                     inputs: std::array::from_fn(|l| group[l.min(same - 1)].input),
                     shared,
                 };
-                let mut stepper = Lanes::<N, L, _>::new(&parts, inputs);
+                let mut stepper = Lanes::<$N, L, _>::new(&parts, inputs);
                 drive_lanes(&mut stepper, &inputs, grid, &mut LaneSinks(sinks), status);
-            },
-            _ => unreachable!("lane groups have 1 to {MAX_FIXED_N} states"));
+            }};
+        }
+        // only the sizes of lane groups are instantiated (compile time)
+        match n {
+            1 => group!(1),
+            2 => group!(2),
+            3 => group!(3),
+            4 => group!(4),
+            _ => unreachable!("lane groups have 1 to {MAX_LANE_N} states"),
+        }
         i = j;
     }
 }

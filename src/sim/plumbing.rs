@@ -39,6 +39,22 @@ pub trait Sink {
     }
 }
 
+/// Whether some value of `y` may not be finite: `v − v` is 0 for a finite `v` and NaN for ±∞
+/// and NaN, summed branch-free (one subtraction and one addition a value, where a test of the
+/// exponent bits moves each value into an integer register). Exact: a sum of zeros and NaNs.
+#[inline(always)]
+#[allow(clippy::eq_op)] // v − v is the test (0 or NaN)
+pub(crate) fn maybe_not_finite(y: &[f64]) -> bool {
+    y.iter().fold(0.0, |d, v| d + (v - v)) != 0.0
+}
+
+/// The first value of the sample `y` at `t` that is not finite, as `(index, t, value)` (the
+/// rare path of [`maybe_not_finite`]).
+#[cold]
+pub(crate) fn first_not_finite(t: f64, y: &[f64]) -> Option<(usize, f64, f64)> {
+    y.iter().position(|v| !v.is_finite()).map(|i| (i, t, y[i]))
+}
+
 /// Runs a system into a sink (the part of a run that does not depend on the destination).
 pub trait Runner {
     /// Runs, handing every recorded sample to `sink`.

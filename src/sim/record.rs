@@ -150,10 +150,8 @@ impl<F: FnMut(f64, &[f64], &[f64])> Sink for Observer<F> {
     }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
-        if self.bad.is_none()
-            && let Some(i) = y.iter().position(|v| !v.is_finite())
-        {
-            self.bad = Some((i, t, y[i]));
+        if self.bad.is_none() && plumbing::maybe_not_finite(y) {
+            self.bad = plumbing::first_not_finite(t, y);
         }
         (self.f)(t, x, y)
     }
