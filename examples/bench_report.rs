@@ -381,87 +381,110 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
     let t_end = steps as f64 * h;
     let models = cases::dc_motor_variants(variants);
     let sim = Rk4::new(h)?;
-    let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
-    let pool2 = rayon::ThreadPoolBuilder::new().num_threads(2).build()?;
+    // one pool alive at a time: the workers of a pool that has just finished spin a while
+    // looking for work, which takes a core from the other pool's run (2 cores here)
+    let pool = |k: usize| rayon::ThreadPoolBuilder::new().num_threads(k).build();
     let work = variants * steps;
     println!("-- lane batches: {variants} dc-motor variants x {steps} steps; ns per variant-step");
-    // the single-run limit: the hand-written loop, nothing stored
-    let mut hand = StackHand::<3>::new(&cases::dc_motor(), h, steps);
-    let mut acc = 0.0;
     let final_angle = |r: &Response| *r.state(2).last().unwrap_or(&0.0);
     let u = StepInput::unit();
-    let (lanes1, limit) = race(
-        reps,
-        work,
-        || {
-            pool1.install(|| {
-                black_box(sim.run_batch(
-                    &models,
-                    &u,
-                    &[0.0; 3],
-                    t_end,
-                    Record::every(steps).summary(final_angle),
-                ))
-            });
-        },
-        || {
-            for _ in 0..variants {
-                hand.run_step(Store::Streamed, |_, _, y| acc += y);
-            }
-        },
-    );
-    black_box(acc);
-    let goal = if cfg!(target_feature = "avx512f") || cfg!(target_feature = "avx2") {
-        5.0
-    } else {
-        3.0
+    let summary = |p: &rayon::ThreadPool, every: usize| {
+        p.install(|| {
+            black_box(sim.run_batch(
+                &models,
+                &u,
+                &[0.0; 3],
+                t_end,
+                Record::every(every).summary(final_angle),
+            ))
+        });
     };
-    row(
-        "3 states, 1 thread, final angle kept, vs single-run limit",
-        lanes1,
-        limit,
-        Goal::Faster(goal),
-    );
-    let (two, all2) = race(
-        reps,
-        work,
-        || {
-            pool2.install(|| {
-                black_box(sim.run_batch(
-                    &models,
-                    &u,
-                    &[0.0; 3],
-                    t_end,
-                    Record::every(steps).summary(final_angle),
-                ))
-            });
-        },
-        || {
-            pool2.install(|| {
-                black_box(sim.run_batch(
-                    &models,
-                    &u,
-                    &[0.0; 3],
-                    t_end,
-                    Record::all().summary(final_angle),
-                ))
-            });
-        },
-    );
-    row(
-        "3 states, 2 threads, final angle kept",
-        two,
-        f64::NAN,
-        Goal::Ns(1.0),
-    );
-    row(
-        "3 states, 2 threads, every sample kept for the summary",
-        all2,
-        f64::NAN,
-        Goal::Info,
-    );
-    // all responses kept: memory speed
+    {
+        let pool1 = pool(1)?;
+        // the single-run limit: the hand-written loop, nothing stored
+        let mut hand = StackHand::<3>::new(&cases::dc_motor(), h, steps);
+        let mut acc = 0.0;
+        let (lanes1, limit) = race(
+            reps,
+            work,
+            || summary(&pool1, steps),
+            || {
+                for _ in 0..variants {
+                    hand.run_step(Store::Streamed, |_, _, y| acc += y);
+                }
+            },
+        );
+        black_box(acc);
+        let goal = if cfg!(target_feature = "avx512f") || cfg!(target_feature = "avx2") {
+            5.0
+        } else {
+            3.0
+        };
+        row(
+            "3 states, 1 thread, final angle kept, vs single-run limit",
+            lanes1,
+            limit,
+            Goal::Faster(goal),
+        );
+        // 16 states: lanes against single runs, per core
+        let n16 = if fast { 16 } else { 64 };
+        let steps16 = if fast { 500 } else { 5_000 };
+        let t16 = steps16 as f64 * 1e-3;
+        let sim16 = Rk4::new(1e-3)?;
+        let models16: Vec<StateSpace> = (0..n16)
+            .map(|k| cases::random_stable(16, 1000 + k as u64))
+            .collect();
+        let last = |r: &Response| *r.output(0).last().unwrap_or(&0.0);
+        let (lanes, singles) = race(
+            reps,
+            n16 * steps16,
+            || {
+                pool1.install(|| {
+                    black_box(sim16.run_batch(
+                        &models16,
+                        &u,
+                        &[0.0; 16],
+                        t16,
+                        Record::every(steps16).summary(last),
+                    ))
+                });
+            },
+            || {
+                for m in &models16 {
+                    black_box(
+                        sim16
+                            .run(m, &u, &[0.0; 16], t16, Record::every(steps16))
+                            .expect("run"),
+                    );
+                }
+            },
+        );
+        row(
+            &format!("16 states, {n16} variants, 1 thread, vs single runs"),
+            lanes,
+            singles,
+            Goal::Faster(2.0),
+        );
+    }
+    {
+        let pool2 = pool(2)?;
+        let (two, all2) = race(reps, work, || summary(&pool2, steps), || summary(&pool2, 1));
+        row(
+            "3 states, 2 threads, final angle kept",
+            two,
+            f64::NAN,
+            Goal::Ns(1.0),
+        );
+        row(
+            "3 states, 2 threads, every sample kept for the summary",
+            all2,
+            f64::NAN,
+            Goal::Info,
+        );
+    }
+    // all responses kept: memory speed (two pools, one after the other)
     let (mut r1, mut r2) = (Vec::new(), Vec::new());
+    let (pool1, pool2) = (pool(1)?, pool(2)?);
     let (one, two) = race(
         reps.min(5),
         work,
@@ -494,45 +517,6 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
         one,
         two,
         Goal::Info,
-    );
-    // 16 states: lanes against single runs, per core
-    let n16 = if fast { 16 } else { 64 };
-    let steps16 = if fast { 500 } else { 5_000 };
-    let t16 = steps16 as f64 * 1e-3;
-    let sim16 = Rk4::new(1e-3)?;
-    let models16: Vec<StateSpace> = (0..n16)
-        .map(|k| cases::random_stable(16, 1000 + k as u64))
-        .collect();
-    let last = |r: &Response| *r.output(0).last().unwrap_or(&0.0);
-    let (lanes, singles) = race(
-        reps,
-        n16 * steps16,
-        || {
-            pool1.install(|| {
-                black_box(sim16.run_batch(
-                    &models16,
-                    &u,
-                    &[0.0; 16],
-                    t16,
-                    Record::every(steps16).summary(last),
-                ))
-            });
-        },
-        || {
-            for m in &models16 {
-                black_box(
-                    sim16
-                        .run(m, &u, &[0.0; 16], t16, Record::every(steps16))
-                        .expect("run"),
-                );
-            }
-        },
-    );
-    row(
-        &format!("16 states, {n16} variants, 1 thread, vs single runs"),
-        lanes,
-        singles,
-        Goal::Faster(2.0),
     );
     Ok(())
 }
