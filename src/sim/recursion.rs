@@ -95,6 +95,8 @@ struct Fixed<const N: usize, const M: usize, const P: usize, const FOH: bool> {
     x: SVector<f64, N>,
     /// the input at the start of the step (after a step: at its end)
     u0: SVector<f64, M>,
+    /// `Γ0 u0` and `Γ1 u0` of a held input (the input terms of a held step)
+    held: (SVector<f64, N>, SVector<f64, N>),
     /// `x`, `u0` saved for a replay
     saved: (SVector<f64, N>, SVector<f64, M>),
 }
@@ -109,6 +111,7 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M
             d: fixed(r.d),
             x: SVector::<f64, N>::from_column_slice(x0),
             u0: SVector::zeros(),
+            held: (SVector::zeros(), SVector::zeros()),
             saved: (SVector::zeros(), SVector::zeros()),
         }
     }
@@ -121,6 +124,24 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
     // ones (`Φ x`, no product skipped), and `0 · ±∞`, `∞ − ∞` and every operation on NaN
     // are NaN; so the driver checks every few steps and replays from `save` on failure.
     const ABSORBING: bool = true;
+    // A held input's terms `Γ0 u0` (and `Γ1 u0`) are computed once ([`hold`](Stepper::hold))
+    // and a held step adds them: the numbers of the general step with equal samples (the same
+    // products, added in the same order), without evaluating the input or multiplying by it
+    // (callgrind, dc motor, samples kept every step: 91 instead of 102 instructions a step
+    // for Zoh and a discrete model's recursion, 93 instead of 108 for Foh).
+    const HOLDS: bool = true;
+    fn hold(&mut self) {
+        self.held = (self.g0 * self.u0, self.g1 * self.u0);
+    }
+    #[inline(always)]
+    fn advance_held<I: Input + ?Sized>(&mut self, _: &I, _: f64, _: f64, _: f64, _: f64) {
+        let (ga, gb) = self.held;
+        self.x = if FOH {
+            self.phi * self.x + ga + gb
+        } else {
+            self.phi * self.x + ga
+        };
+    }
     fn save(&mut self) {
         self.saved = (self.x, self.u0);
     }
@@ -170,20 +191,28 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
         }
         let (phi, g0, g1, c, d) = (self.phi, self.g0, self.g1, self.c, self.d);
         let (mut x, mut u0) = (self.x, self.u0);
+        let (ga, gb) = self.held;
+        // `D u` of a held input, once
+        let du = d * u0;
         for j in k..end {
-            let (_, _, t1) = times(grid, dt, j);
-            let mut u1 = SVector::<f64, M>::zeros();
-            input.eval(t1, u1.as_mut_slice());
-            x = if FOH {
-                phi * x + g0 * u0 + g1 * u1
+            if HELD {
+                x = if FOH { phi * x + ga + gb } else { phi * x + ga };
             } else {
-                phi * x + g0 * u0
-            };
-            u0 = u1;
+                let (_, _, t1) = times(grid, dt, j);
+                let mut u1 = SVector::<f64, M>::zeros();
+                input.eval(t1, u1.as_mut_slice());
+                x = if FOH {
+                    phi * x + g0 * u0 + g1 * u1
+                } else {
+                    phi * x + g0 * u0
+                };
+                u0 = u1;
+            }
             if let Some((schedule, sink)) = rec.as_mut()
                 && j + 1 == schedule.next
             {
-                let y = c * x + d * u0;
+                let (_, _, t1) = times(grid, dt, j);
+                let y = c * x + if HELD { du } else { d * u0 };
                 sink.record(t1, x.as_slice(), y.as_slice());
                 schedule.advance();
             }

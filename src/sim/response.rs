@@ -320,6 +320,7 @@ impl Response {
 
     /// [`record_with`](Self::record_with) for several responses at once (`sizes(i)` those
     /// of `responses[i]`, `recs[i]` writing into it, `fill` one result each).
+    #[cfg_attr(not(feature = "rayon"), allow(dead_code))] // the batches' (feature rayon)
     pub(crate) fn record_many(
         responses: &mut [Response],
         sizes: impl Fn(usize) -> Sizes,

@@ -289,3 +289,85 @@ fn signals_never_panic_on_slices_of_another_length() {
     // the last signal (three unit steps) wrote its three values, the rest is from earlier ones
     assert_eq!(&long[..3], &[1.0, 1.0, 1.0]);
 }
+
+/// The signal of `.0` without its promise to keep its value ([`Input::constant_until`]'s
+/// default), so every step of a run on it is a general step.
+struct Unheld<'a, I>(&'a I);
+
+impl<I: Input> Input for Unheld<'_, I> {
+    fn n_inputs(&self) -> usize {
+        self.0.n_inputs()
+    }
+    fn eval(&self, t: f64, u: &mut [f64]) {
+        self.0.eval(t, u)
+    }
+}
+
+/// Held segments are speed only: every method (RK4 on the fixed-size and the general
+/// stepper, the exact holds, the recursion of a discrete model) gives the numbers of its
+/// general steps, bit for bit, on a pulse with switches inside the run and samples kept
+/// every step and sparsely.
+#[test]
+fn held_inputs_give_the_numbers_of_general_steps() {
+    let bits = |r: &Response| {
+        let mut v: Vec<u64> = r.times().iter().map(|x| x.to_bits()).collect();
+        for i in 0..r.n_states() {
+            v.extend(r.state(i).iter().map(|x| x.to_bits()));
+        }
+        for i in 0..r.n_outputs() {
+            v.extend(r.output(i).iter().map(|x| x.to_bits()));
+        }
+        v
+    };
+    let mut rng = Rng::new(41);
+    let h = 1e-3;
+    for &(n, m, p) in &[(3, 1, 1), (3, 2, 2), (4, 1, 3), (20, 1, 1)] {
+        let ss = random_stable(&mut rng, n, m, p, 0.5);
+        let sampled = ss.c2d(h, C2d::Zoh).unwrap();
+        let pulse = OnInput {
+            signal: Pulse {
+                amplitude: 2.5,
+                start: 0.1234,
+                width: 0.3,
+            },
+            index: m - 1,
+            n: m,
+        };
+        let x0: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
+        for every in [1, 7] {
+            let rk4 = Rk4::new(h).unwrap();
+            let (zoh, foh) = (Zoh::new(h).unwrap(), Foh::new(h).unwrap());
+            let held = [
+                rk4.run(&ss, &pulse, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+                zoh.run(&ss, &pulse, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+                foh.run(&ss, &pulse, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+                rk4.run(&sampled, &pulse, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+            ];
+            let unheld = Unheld(&pulse);
+            let general = [
+                rk4.run(&ss, &unheld, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+                zoh.run(&ss, &unheld, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+                foh.run(&ss, &unheld, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+                rk4.run(&sampled, &unheld, &x0, 1.0, Record::every(every))
+                    .unwrap(),
+            ];
+            for (k, (a, b)) in held.iter().zip(&general).enumerate() {
+                assert_eq!(
+                    a.n_samples(),
+                    1000 / every + 1 + usize::from(1000 % every != 0)
+                );
+                assert!(
+                    bits(a) == bits(b),
+                    "method {k} (rk4, zoh, foh, discrete), size {n}/{m}/{p}, every {every}"
+                );
+            }
+        }
+    }
+}
