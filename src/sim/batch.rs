@@ -23,6 +23,15 @@
 //! has several independent row sums and lanes measured slower; discrete-time models, on their
 //! own samples; nonlinear models) run one by one.
 //!
+//! Nonlinear models have no lanes: a lane group of a [`Dynamics`](super::Dynamics) model
+//! would evaluate its `derivatives` once on a vector of lanes, a [`Scalar`](super::Scalar)
+//! made of several numbers. But `Scalar` is num-dual's `DualNum`, whose real part (`re()`)
+//! and comparisons are those of one number: a model that branches on its state (a
+//! saturation, a dead zone, `if x[0].re() > 0.0`) would take the first lane's branch in every
+//! lane, silently; branch-free models written with selects instead would make the trait
+//! harder to implement, which it must not be. Batches of nonlinear variants run one variant
+//! a task, as many at once as the pool has threads.
+//!
 //! Runs go to the current rayon pool; to choose the number of threads, run inside
 //! `rayon::ThreadPoolBuilder::new().num_threads(k).build()?.install(|| ...)`.
 
