@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use super::axis::{Axis, Scale};
+use super::frame::{Frame, MIN_HEIGHT_TWO_PANELS, SIZE_TWO_PANELS, write_svg};
 use super::geometry::interpolate;
-use super::line::{SIZE_TWO_PANELS, write_svg};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle};
 use crate::error::{Error, Result};
@@ -73,24 +73,18 @@ impl From<Margins> for MarginMarks {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodePlot {
-    title: String,
+    frame: Frame,
     systems: Vec<(String, Bode)>,
     margins: Vec<(usize, MarginMarks)>,
-    caption: Option<String>,
-    size: Option<(u32, u32)>,
-    error: Option<Error>,
 }
 
 impl BodePlot {
     /// An empty Bode plot with a title.
     pub fn new(title: impl Into<String>) -> BodePlot {
         BodePlot {
-            title: title.into(),
+            frame: Frame::new(title),
             systems: Vec::new(),
             margins: Vec::new(),
-            caption: None,
-            size: None,
-            error: None,
         }
     }
 
@@ -100,7 +94,7 @@ impl BodePlot {
         let label = label.into();
         let n = bode.w.len();
         if bode.magnitude_db.len() != n || bode.phase_deg.len() != n {
-            self.error.get_or_insert(Error::DimensionMismatch {
+            self.frame.fail(Error::DimensionMismatch {
                 what: format!("magnitude and phase of `{label}` (one per frequency)"),
                 expected: (n, 1),
                 found: (bode.magnitude_db.len().min(bode.phase_deg.len()), 1),
@@ -195,7 +189,7 @@ impl BodePlot {
     }
 
     fn fail(mut self, e: Error) -> BodePlot {
-        self.error.get_or_insert(e);
+        self.frame.fail(e);
         self
     }
 
@@ -208,7 +202,7 @@ impl BodePlot {
         let m = m.into();
         match self.systems.len() {
             0 => {
-                self.error.get_or_insert(Error::Invalid {
+                self.frame.fail(Error::Invalid {
                     what: "Bode plot: margins marked before any system was added".into(),
                 });
             }
@@ -219,25 +213,19 @@ impl BodePlot {
 
     /// A note printed under the plot.
     pub fn caption(mut self, text: impl Into<String>) -> BodePlot {
-        self.caption = Some(text.into());
+        self.frame.set_caption(text.into());
         self
     }
 
     /// The picture's size in pixels (default 900 × 720).
     pub fn size(mut self, width: u32, height: u32) -> BodePlot {
-        self.size = Some((width.max(200), height.max(200)));
+        self.frame.set_size(width, height, MIN_HEIGHT_TWO_PANELS);
         self
     }
 
     fn figure(&self) -> Result<Figure> {
-        if let Some(e) = &self.error {
-            return Err(e.clone());
-        }
-        if self.systems.is_empty() {
-            return Err(Error::Empty {
-                what: format!("Bode plot `{}` (no systems)", self.title),
-            });
-        }
+        self.frame
+            .check(self.systems.is_empty(), "Bode plot", "no systems")?;
         let w_axis = || Axis::new("frequency ω (rad/s)", Scale::Log, 0.0);
         let mut mag = Panel::new(
             w_axis(),
@@ -263,12 +251,7 @@ impl BodePlot {
         for &(k, m) in &self.margins {
             mark_margins(&self.systems[k].1, m, Colour::nth(k), &mut mag, &mut phase);
         }
-        Ok(Figure {
-            title: self.title.clone(),
-            caption: self.caption.clone(),
-            size: self.size.unwrap_or(SIZE_TWO_PANELS),
-            panels: vec![mag, phase],
-        })
+        Ok(self.frame.figure(vec![mag, phase], SIZE_TWO_PANELS, None))
     }
 
     /// The plot as an SVG document.

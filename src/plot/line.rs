@@ -4,16 +4,12 @@
 use std::path::{Path, PathBuf};
 
 use super::axis::{Axis, Scale};
+use super::frame::{Frame, MIN_HEIGHT, SIZE, SIZE_TWO_PANELS, check_range, write_svg};
 use super::geometry::interpolate;
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle, Marker};
 use crate::error::{Error, Result};
 use crate::sim::Response;
-
-/// Default size of a picture, pixels.
-pub(crate) const SIZE: (u32, u32) = (900, 540);
-/// Default size with a second panel below the first.
-pub(crate) const SIZE_TWO_PANELS: (u32, u32) = (900, 720);
 
 /// A signal of a [`Response`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,38 +57,13 @@ struct Series {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plot {
-    title: String,
+    frame: Frame,
     x: Axis,
     y: Axis,
     series: Vec<Series>,
     marks: Vec<Mark>,
     /// Reference curve, y label, and whether the panel shows |difference| on a log axis.
     difference: Option<(usize, String, bool)>,
-    caption: Option<String>,
-    size: Option<(u32, u32)>,
-    error: Option<Error>,
-}
-
-/// Checks a range for an axis (finite, `lo < hi`, positive on a log axis).
-pub(crate) fn check_range(what: &str, lo: f64, hi: f64, log: bool) -> Option<Error> {
-    if !(lo.is_finite() && hi.is_finite() && lo < hi) || (log && lo <= 0.0) {
-        return Some(Error::Invalid {
-            what: format!(
-                "{what} range {lo} .. {hi}: needs finite ends with lo < hi{}",
-                if log { ", lo > 0 on a log axis" } else { "" }
-            ),
-        });
-    }
-    None
-}
-
-/// Writes an SVG document to `path`.
-pub(crate) fn write_svg(svg: &str, path: &Path) -> Result<PathBuf> {
-    std::fs::write(path, svg).map_err(|e| Error::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    Ok(path.to_path_buf())
 }
 
 impl Plot {
@@ -100,20 +71,17 @@ impl Plot {
     /// says otherwise.
     pub fn new(title: impl Into<String>) -> Plot {
         Plot {
-            title: title.into(),
+            frame: Frame::new(title),
             x: Axis::new("time t (s)", Scale::Linear, 0.0),
             y: Axis::new("", Scale::Linear, 0.05),
             series: Vec::new(),
             marks: Vec::new(),
             difference: None,
-            caption: None,
-            size: None,
-            error: None,
         }
     }
 
     fn fail(mut self, e: Error) -> Plot {
-        self.error.get_or_insert(e);
+        self.frame.fail(e);
         self
     }
 
@@ -263,25 +231,19 @@ impl Plot {
 
     /// A note printed under the plot (what to look at, what is surprising).
     pub fn caption(mut self, text: impl Into<String>) -> Plot {
-        self.caption = Some(text.into());
+        self.frame.set_caption(text.into());
         self
     }
 
     /// The picture's size in pixels (default 900 × 540, 900 × 720 with a difference panel).
     pub fn size(mut self, width: u32, height: u32) -> Plot {
-        self.size = Some((width.max(200), height.max(150)));
+        self.frame.set_size(width, height, MIN_HEIGHT);
         self
     }
 
     fn figure(&self) -> Result<Figure> {
-        if let Some(e) = &self.error {
-            return Err(e.clone());
-        }
-        if self.series.is_empty() {
-            return Err(Error::Empty {
-                what: format!("plot `{}` (no curves)", self.title),
-            });
-        }
+        self.frame
+            .check(self.series.is_empty(), "plot", "no curves")?;
         let n = self.series.len();
         let style = |k: usize| self.series[k].style.unwrap_or_else(|| LineStyle::nth(k));
         let curve = |k: usize, points: Vec<(f64, f64)>, label: bool| Curve {
@@ -347,17 +309,12 @@ impl Plot {
             panels[0].x.tick_labels = false;
             panels.push(below);
         }
-        let size = self.size.unwrap_or(if panels.len() > 1 {
+        let size = if panels.len() > 1 {
             SIZE_TWO_PANELS
         } else {
             SIZE
-        });
-        Ok(Figure {
-            title: self.title.clone(),
-            caption: self.caption.clone(),
-            size,
-            panels,
-        })
+        };
+        Ok(self.frame.figure(panels, size, None))
     }
 
     /// The plot as an SVG document.

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use num_complex::Complex64;
 
 use super::axis::{Axis, Scale};
-use super::line::{SIZE, check_range, write_svg};
+use super::frame::{Frame, MIN_HEIGHT, SIZE, check_range, write_svg};
 use super::pzmap::{axes, view};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle, Marker};
@@ -57,31 +57,25 @@ struct Locus {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct RootLocusPlot {
-    title: String,
+    frame: Frame,
     loci: Vec<Locus>,
     x_range: Option<(f64, f64)>,
     y_range: Option<(f64, f64)>,
-    caption: Option<String>,
-    size: Option<(u32, u32)>,
-    error: Option<Error>,
 }
 
 impl RootLocusPlot {
     /// An empty root-locus plot with a title.
     pub fn new(title: impl Into<String>) -> RootLocusPlot {
         RootLocusPlot {
-            title: title.into(),
+            frame: Frame::new(title),
             loci: Vec::new(),
             x_range: None,
             y_range: None,
-            caption: None,
-            size: None,
-            error: None,
         }
     }
 
     fn fail(mut self, e: Error) -> RootLocusPlot {
-        self.error.get_or_insert(e);
+        self.frame.fail(e);
         self
     }
 
@@ -221,25 +215,19 @@ impl RootLocusPlot {
 
     /// A note printed under the plot.
     pub fn caption(mut self, text: impl Into<String>) -> RootLocusPlot {
-        self.caption = Some(text.into());
+        self.frame.set_caption(text.into());
         self
     }
 
     /// The picture's size in pixels (default 900 × 540).
     pub fn size(mut self, width: u32, height: u32) -> RootLocusPlot {
-        self.size = Some((width.max(200), height.max(150)));
+        self.frame.set_size(width, height, MIN_HEIGHT);
         self
     }
 
     fn figure(&self) -> Result<Figure> {
-        if let Some(e) = &self.error {
-            return Err(e.clone());
-        }
-        if self.loci.is_empty() {
-            return Err(Error::Empty {
-                what: format!("root-locus plot `{}` (no loci)", self.title),
-            });
-        }
+        self.frame
+            .check(self.loci.is_empty(), "root-locus plot", "no loci")?;
         let mut panel = Panel::new(
             Axis::new("real part σ (1/s)", Scale::Linear, 0.0),
             Axis::new("imaginary part ω (rad/s)", Scale::Linear, 0.0),
@@ -317,12 +305,7 @@ impl RootLocusPlot {
         panel.x.range = Some(self.x_range.unwrap_or(x));
         panel.y.range = Some(self.y_range.unwrap_or(y));
         axes(&mut panel);
-        Ok(Figure {
-            title: self.title.clone(),
-            caption: self.caption.clone(),
-            size: self.size.unwrap_or(SIZE),
-            panels: vec![panel],
-        })
+        Ok(self.frame.figure(vec![panel], SIZE, None))
     }
 
     /// The plot as an SVG document.

@@ -32,6 +32,7 @@
 mod axis;
 mod bode;
 mod draw;
+mod frame;
 mod geometry;
 mod line;
 mod locus;

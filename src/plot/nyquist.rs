@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use num_complex::Complex64;
 
 use super::axis::{Axis, Scale};
-use super::line::{SIZE, write_svg};
+use super::frame::{Frame, MIN_HEIGHT, SIZE, write_svg};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, Dash, LineStyle, Marker};
 use crate::error::{Error, Result};
@@ -41,24 +41,18 @@ const ASPECT: f64 = 420.0 / 800.0;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct NyquistPlot {
-    title: String,
+    frame: Frame,
     curves: Vec<(String, Vec<Complex64>)>,
     max_magnitude: f64,
-    caption: Option<String>,
-    size: Option<(u32, u32)>,
-    error: Option<Error>,
 }
 
 impl NyquistPlot {
     /// An empty Nyquist plot with a title.
     pub fn new(title: impl Into<String>) -> NyquistPlot {
         NyquistPlot {
-            title: title.into(),
+            frame: Frame::new(title),
             curves: Vec::new(),
             max_magnitude: MAX_MAGNITUDE,
-            caption: None,
-            size: None,
-            error: None,
         }
     }
 
@@ -92,7 +86,7 @@ impl NyquistPlot {
         match nyquist(l) {
             Ok(n) => self.nyquist(label, &n),
             Err(e) => {
-                self.error.get_or_insert(e);
+                self.frame.fail(e);
                 self
             }
         }
@@ -113,7 +107,7 @@ impl NyquistPlot {
         if m.is_finite() && m > 0.0 {
             self.max_magnitude = m;
         } else {
-            self.error.get_or_insert(Error::InvalidParameter {
+            self.frame.fail(Error::InvalidParameter {
                 name: "max_magnitude".into(),
                 value: m,
                 reason: "must be finite and positive".into(),
@@ -124,25 +118,19 @@ impl NyquistPlot {
 
     /// A note printed under the plot.
     pub fn caption(mut self, text: impl Into<String>) -> NyquistPlot {
-        self.caption = Some(text.into());
+        self.frame.set_caption(text.into());
         self
     }
 
     /// The picture's size in pixels (default 900 × 540).
     pub fn size(mut self, width: u32, height: u32) -> NyquistPlot {
-        self.size = Some((width.max(200), height.max(150)));
+        self.frame.set_size(width, height, MIN_HEIGHT);
         self
     }
 
     fn figure(&self) -> Result<Figure> {
-        if let Some(e) = &self.error {
-            return Err(e.clone());
-        }
-        if self.curves.is_empty() {
-            return Err(Error::Empty {
-                what: format!("Nyquist plot `{}` (no curves)", self.title),
-            });
-        }
+        self.frame
+            .check(self.curves.is_empty(), "Nyquist plot", "no curves")?;
         let mut panel = Panel::new(
             Axis::new("real part Re G(jω)", Scale::Linear, 0.0),
             Axis::new("imaginary part Im G(jω)", Scale::Linear, 0.0),
@@ -197,14 +185,11 @@ impl NyquistPlot {
             colour: Colour(200, 0, 0),
             text: "−1".into(),
         });
-        Ok(Figure {
-            title: self.title.clone(),
-            caption: Some(self.caption.clone().unwrap_or_else(|| {
-                "Thin dashed lines: negative frequencies (the mirror image).".into()
-            })),
-            size: self.size.unwrap_or(SIZE),
-            panels: vec![panel],
-        })
+        Ok(self.frame.figure(
+            vec![panel],
+            SIZE,
+            Some("Thin dashed lines: negative frequencies (the mirror image)."),
+        ))
     }
 
     /// The plot as an SVG document.

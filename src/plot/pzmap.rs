@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 use num_complex::Complex64;
 
 use super::axis::{Axis, Scale};
-use super::line::{SIZE, write_svg};
+use super::frame::{Frame, MIN_HEIGHT, SIZE, write_svg};
 use super::render::{Curve, Figure, Mark, Panel};
 use super::style::{Colour, LineStyle, Marker};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ss::StateSpace;
 use crate::structure::Zpk;
 use crate::tf::TransferFunction;
@@ -60,22 +60,16 @@ pub(crate) fn axes(panel: &mut Panel) {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoleZeroMap {
-    title: String,
+    frame: Frame,
     systems: Vec<(String, Vec<Complex64>, Vec<Complex64>)>,
-    caption: Option<String>,
-    size: Option<(u32, u32)>,
-    error: Option<Error>,
 }
 
 impl PoleZeroMap {
     /// An empty map with a title.
     pub fn new(title: impl Into<String>) -> PoleZeroMap {
         PoleZeroMap {
-            title: title.into(),
+            frame: Frame::new(title),
             systems: Vec::new(),
-            caption: None,
-            size: None,
-            error: None,
         }
     }
 
@@ -100,7 +94,7 @@ impl PoleZeroMap {
         match (g.poles(), g.zeros()) {
             (Ok(p), Ok(z)) => self.add(label, &p, &z),
             (Err(e), _) | (_, Err(e)) => {
-                self.error.get_or_insert(e);
+                self.frame.fail(e);
                 self
             }
         }
@@ -112,7 +106,7 @@ impl PoleZeroMap {
         match (g.poles(), g.zeros()) {
             (Ok(p), Ok(z)) => self.add(label, &p, &z),
             (Err(e), _) | (_, Err(e)) => {
-                self.error.get_or_insert(e);
+                self.frame.fail(e);
                 self
             }
         }
@@ -125,25 +119,19 @@ impl PoleZeroMap {
 
     /// A note printed under the plot.
     pub fn caption(mut self, text: impl Into<String>) -> PoleZeroMap {
-        self.caption = Some(text.into());
+        self.frame.set_caption(text.into());
         self
     }
 
     /// The picture's size in pixels (default 900 × 540).
     pub fn size(mut self, width: u32, height: u32) -> PoleZeroMap {
-        self.size = Some((width.max(200), height.max(150)));
+        self.frame.set_size(width, height, MIN_HEIGHT);
         self
     }
 
     fn figure(&self) -> Result<Figure> {
-        if let Some(e) = &self.error {
-            return Err(e.clone());
-        }
-        if self.systems.is_empty() {
-            return Err(Error::Empty {
-                what: format!("pole-zero map `{}` (no systems)", self.title),
-            });
-        }
+        self.frame
+            .check(self.systems.is_empty(), "pole-zero map", "no systems")?;
         let mut panel = Panel::new(
             Axis::new("real part σ (1/s)", Scale::Linear, 0.0),
             Axis::new("imaginary part ω (rad/s)", Scale::Linear, 0.0),
@@ -171,12 +159,7 @@ impl PoleZeroMap {
         panel.x.range = Some(x);
         panel.y.range = Some(y);
         axes(&mut panel);
-        Ok(Figure {
-            title: self.title.clone(),
-            caption: self.caption.clone(),
-            size: self.size.unwrap_or(SIZE),
-            panels: vec![panel],
-        })
+        Ok(self.frame.figure(vec![panel], SIZE, None))
     }
 
     /// The map as an SVG document.
