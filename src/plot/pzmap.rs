@@ -165,7 +165,8 @@ impl PoleZeroMap {
     /// The map as an SVG document.
     ///
     /// # Errors
-    /// [`Error::Empty`] without systems; the errors of the poles and zeros of a system added.
+    /// [`Error::Empty`](crate::Error::Empty) without systems; the errors of the poles and
+    /// zeros of a system added.
     pub fn to_svg(&self) -> Result<String> {
         self.figure()?.to_svg()
     }
@@ -173,7 +174,8 @@ impl PoleZeroMap {
     /// Writes the map as an SVG file; returns the path written.
     ///
     /// # Errors
-    /// As [`to_svg`](PoleZeroMap::to_svg); [`Error::Io`] if the file cannot be written.
+    /// As [`to_svg`](PoleZeroMap::to_svg); [`Error::Io`](crate::Error::Io) if the file cannot
+    /// be written.
     pub fn save_svg(&self, path: impl AsRef<Path>) -> Result<PathBuf> {
         write_svg(&self.to_svg()?, path.as_ref())
     }
