@@ -106,14 +106,10 @@ pub(crate) trait Stepper {
 }
 
 /// Index of the first value that is not finite; branch-free over the slice in the common case
-/// (all finite) so it vectorises.
+/// (all finite, [`plumbing::maybe_not_finite`](super::plumbing::maybe_not_finite)).
 #[inline(always)]
 pub(crate) fn first_non_finite(x: &[f64]) -> Option<usize> {
-    const EXP: u64 = 0x7ff0_0000_0000_0000;
-    let bad = x
-        .iter()
-        .fold(false, |bad, v| bad | (v.to_bits() & EXP == EXP));
-    if bad {
+    if super::plumbing::maybe_not_finite(x) {
         x.iter().position(|v| !v.is_finite())
     } else {
         None

@@ -334,30 +334,26 @@ fn held_inputs_give_the_numbers_of_general_steps() {
             n: m,
         };
         let x0: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
-        for every in [1, 7] {
+        // the four methods on the same model and input
+        fn runs<U: Input>(
+            h: f64,
+            (ss, sampled): (&StateSpace, &StateSpace),
+            u: &U,
+            x0: &[f64],
+            every: usize,
+        ) -> [Response; 4] {
             let rk4 = Rk4::new(h).unwrap();
             let (zoh, foh) = (Zoh::new(h).unwrap(), Foh::new(h).unwrap());
-            let held = [
-                rk4.run(&ss, &pulse, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-                zoh.run(&ss, &pulse, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-                foh.run(&ss, &pulse, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-                rk4.run(&sampled, &pulse, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-            ];
-            let unheld = Unheld(&pulse);
-            let general = [
-                rk4.run(&ss, &unheld, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-                zoh.run(&ss, &unheld, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-                foh.run(&ss, &unheld, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-                rk4.run(&sampled, &unheld, &x0, 1.0, Record::every(every))
-                    .unwrap(),
-            ];
+            [
+                rk4.run(ss, u, x0, 1.0, Record::every(every)).unwrap(),
+                zoh.run(ss, u, x0, 1.0, Record::every(every)).unwrap(),
+                foh.run(ss, u, x0, 1.0, Record::every(every)).unwrap(),
+                rk4.run(sampled, u, x0, 1.0, Record::every(every)).unwrap(),
+            ]
+        }
+        for every in [1, 7] {
+            let held = runs(h, (&ss, &sampled), &pulse, &x0, every);
+            let general = runs(h, (&ss, &sampled), &Unheld(&pulse), &x0, every);
             for (k, (a, b)) in held.iter().zip(&general).enumerate() {
                 assert_eq!(
                     a.n_samples(),
