@@ -194,6 +194,14 @@ impl Schedule {
         self.every
     }
 
+    /// Moves on after the samples `..=i` were recorded one by one (`every` = 1, the
+    /// schedule of a loop that records every step without consulting it).
+    #[inline(always)]
+    pub(crate) fn recorded_through(&mut self, i: usize) {
+        debug_assert_eq!(self.every, 1);
+        self.next = if i >= self.n { usize::MAX } else { i + 1 };
+    }
+
     /// Moves on after recording sample `next`.
     #[inline(always)]
     pub(crate) fn advance(&mut self) {

@@ -32,7 +32,7 @@
 use nalgebra::DMatrix;
 
 use super::driver::{Schedule, Stepper, fail_now, times};
-use super::grid::Grid;
+use super::grid::{Grid, index_f64};
 use super::input::Input;
 use super::plumbing::Sink;
 use crate::error::Result;
@@ -306,31 +306,13 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
     /// Hands the live lanes' samples of `st` (with `D u` in `du`) to `sink`.
     #[inline(always)]
     fn record_from<K: Sink>(&mut self, st: &State<N, L>, du: &[[f64; L]], sink: &mut K, t: f64) {
-        for l in 0..L {
-            // (one lane: a single run, which ends when its lane fails)
-            if L == 1 || self.live[l] {
-                let x: [f64; N] = std::array::from_fn(|i| st.xhi[i][l] + st.xlo[i][l]);
-                if let ([row], [d]) = (&self.c[..], du) {
-                    // one output (the common case): sizes known to the compiler
-                    let mut acc = row[0][l] * x[0];
-                    for j in 1..N {
-                        acc += row[j][l] * x[j];
-                    }
-                    sink.record_lane(l, t, &x, &[acc + d[l]]);
-                    continue;
-                }
-                let (c, y_out) = (&self.c, &mut self.y_out);
-                for r in 0..y_out.len().min(c.len()).min(du.len()) {
-                    let row = &c[r];
-                    let mut acc = row[0][l] * x[0];
-                    for j in 1..N {
-                        acc += row[j][l] * x[j];
-                    }
-                    y_out[r] = acc + du[r][l];
-                }
-                sink.record_lane(l, t, &x, y_out);
-            }
-        }
+        let mut out = Outputs {
+            c: &self.c,
+            du,
+            y_out: &mut self.y_out,
+            live: &self.live,
+        };
+        out.emit(&st.xhi, &st.xlo, sink, t);
     }
 
     /// Records `st` with the kept sample `u0` (its `D u` computed now).
@@ -470,6 +452,87 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         self.st = st;
     }
 
+    /// [`run_steps`](Stepper::run_steps) of held steps of a single run that records every
+    /// step (into a `Response`, or a stream, whose state each step is checked first): between
+    /// two folds a step is the kernel, the check of a strict sink and the sample, with no
+    /// step count, fold test or schedule in the loop, the sample's parts in registers
+    /// ([`Outputs`]). The steps that need more — a fold, a resting state, the grid's last step
+    /// (whose time is `t_end`), a state the quick test flags — are the general loop's. The
+    /// same operations in the same order, so the same numbers.
+    #[inline(always)]
+    fn held_each<K: Sink>(
+        &mut self,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        schedule: &mut Schedule,
+        sink: &mut K,
+        mut check: Option<(&mut [Result<()>], &mut usize)>,
+    ) -> bool {
+        let mut st = self.st;
+        let mut xlo = st.xlo;
+        let du = std::mem::take(&mut self.du);
+        let strict = check.is_some();
+        // plain steps end one step before the grid's last (t_end, not t0 + n dt)
+        let plain_end = end.min(grid.n_steps.saturating_sub(1));
+        let mut j = k;
+        while j < end {
+            if !st.any_resting {
+                // steps j.. up to the step before the next fold
+                let stop =
+                    plain_end.min(j.saturating_add((st.next_fold - st.steps).saturating_sub(1)));
+                let start = j;
+                let mut out = Outputs {
+                    c: &self.c,
+                    du: &du,
+                    y_out: &mut self.y_out,
+                    live: &self.live,
+                };
+                while j < stop {
+                    let next = kernel(&self.p, &xlo, &st.gq);
+                    if strict && any_bad(out.live, &st.xhi, &next) {
+                        break; // the general step below redoes it, with the failure handling
+                    }
+                    xlo = next;
+                    j += 1;
+                    out.emit(&st.xhi, &xlo, sink, grid.t0 + index_f64(j) * dt);
+                }
+                st.steps += j - start;
+            }
+            if j == end {
+                break;
+            }
+            // the general loop's step (`run_steps`)
+            xlo = kernel(&self.p, &xlo, &st.gq);
+            st.steps += 1;
+            if st.any_resting || st.steps == st.next_fold {
+                st.xlo = xlo;
+                bookkeeping(&self.p, &self.g, &mut st);
+                xlo = st.xlo;
+            }
+            if let Some((status, live)) = check.as_mut()
+                && any_bad(&self.live, &st.xhi, &xlo)
+            {
+                st.xlo = xlo;
+                self.st = st;
+                if fail_now(self, grid, status, live, j) && **live == 0 {
+                    self.du = du;
+                    schedule.recorded_through(j);
+                    return true;
+                }
+            }
+            st.xlo = xlo;
+            let (_, _, t1) = times(grid, dt, j);
+            self.record_from(&st, &du, sink, t1);
+            j += 1;
+        }
+        schedule.recorded_through(j);
+        st.xlo = xlo;
+        self.du = du;
+        self.st = st;
+        false
+    }
+
     /// One lane's state, materialised into `out`.
     fn state_into(&self, l: usize, out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate() {
@@ -518,6 +581,49 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         self.state_into(0, &mut x);
         self.x_out = x;
         &self.x_out
+    }
+}
+
+/// What the samples of a lane group are made of besides the state: the rows of `C`, the
+/// lanes' `D u`, a scratch row for the outputs and the live lanes. Borrowed from the stepper
+/// once per stretch of steps, so a stepping loop holds them in registers instead of
+/// reloading them from the stepper after every sample (a sink's stores may alias it).
+struct Outputs<'a, const N: usize, const L: usize> {
+    c: &'a [Cols<N, L>],
+    du: &'a [[f64; L]],
+    y_out: &'a mut [f64],
+    live: &'a [bool; L],
+}
+
+impl<const N: usize, const L: usize> Outputs<'_, N, L> {
+    /// Hands the live lanes' samples `(t, X + x̃, C (X + x̃) + D u)` to `sink`.
+    #[inline(always)]
+    fn emit<K: Sink>(&mut self, xhi: &Cols<N, L>, xlo: &Cols<N, L>, sink: &mut K, t: f64) {
+        for l in 0..L {
+            // (one lane: a single run, which ends when its lane fails)
+            if L == 1 || self.live[l] {
+                let x: [f64; N] = std::array::from_fn(|i| xhi[i][l] + xlo[i][l]);
+                if let ([row], [d]) = (self.c, self.du) {
+                    // one output (the common case): sizes known to the compiler
+                    let mut acc = row[0][l] * x[0];
+                    for j in 1..N {
+                        acc += row[j][l] * x[j];
+                    }
+                    sink.record_lane(l, t, &x, &[acc + d[l]]);
+                    continue;
+                }
+                let (c, du) = (self.c, self.du);
+                for r in 0..self.y_out.len().min(c.len()).min(du.len()) {
+                    let row = &c[r];
+                    let mut acc = row[0][l] * x[0];
+                    for j in 1..N {
+                        acc += row[j][l] * x[j];
+                    }
+                    self.y_out[r] = acc + du[r][l];
+                }
+                sink.record_lane(l, t, &x, &*self.y_out);
+            }
+        }
     }
 }
 
@@ -592,18 +698,20 @@ fn any_bad<const N: usize, const L: usize>(
     xhi: &Cols<N, L>,
     xlo: &Cols<N, L>,
 ) -> bool {
-    let mut s = [0.0; L];
+    // sums from −0 (the identity of +: the compiler drops the first addition)
+    let mut s = [-0.0; L];
     for i in 0..N {
         for l in 0..L {
             s[l] += xhi[i][l] + xlo[i][l];
         }
     }
-    let mut d = 0.0;
+    let mut d = -0.0;
     for l in 0..L {
         // (one lane: a single run, which ends when its lane fails)
         d += if L == 1 || live[l] { s[l] - s[l] } else { 0.0 };
     }
-    d != 0.0
+    // d is 0 or NaN: one self-comparison
+    d.is_nan()
 }
 
 /// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, `g + q`.
@@ -757,6 +865,13 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
         if HELD && check.is_none() && rec.as_ref().is_none_or(|(s, _)| s.every() > 1) {
             self.held_sparse(grid, dt, (k, end), rec);
             return false;
+        }
+        if let Some((schedule, sink)) = rec.as_mut()
+            && HELD
+            && L == 1
+            && schedule.every() == 1
+        {
+            return self.held_each(grid, dt, (k, end), schedule, *sink, check);
         }
         // the driver's loop (`steps`), on a copy of the state in local variables (the small
         // part x̃, the only one every step changes, as a value of its own); absorbing, so

@@ -41,16 +41,19 @@ pub trait Sink {
 
 /// Whether some value of `y` may not be finite: `v − v` is 0 for a finite `v` and NaN for ±∞
 /// and NaN, summed branch-free (one subtraction and one addition a value, where a test of the
-/// exponent bits moves each value into an integer register). Exact: a sum of zeros and NaNs.
+/// exponent bits moves each value into an integer register). Exact: a sum of zeros and NaNs,
+/// from −0 (the identity of +, so the compiler drops the first addition), tested for NaN by
+/// one self-comparison.
 #[inline(always)]
 #[allow(clippy::eq_op)] // v − v is the test (0 or NaN)
 pub(crate) fn maybe_not_finite(y: &[f64]) -> bool {
-    y.iter().fold(0.0, |d, v| d + (v - v)) != 0.0
+    y.iter().fold(-0.0, |d, v| d + (v - v)).is_nan()
 }
 
 /// The first value of the sample `y` at `t` that is not finite, as `(index, t, value)` (the
-/// rare path of [`maybe_not_finite`]).
-#[cold]
+/// rare path of [`maybe_not_finite`]; inlined, as a call inside a stepping loop makes the
+/// compiler keep the loop's state in memory across it).
+#[inline(always)]
 pub(crate) fn first_not_finite(t: f64, y: &[f64]) -> Option<(usize, f64, f64)> {
     y.iter().position(|v| !v.is_finite()).map(|i| (i, t, y[i]))
 }

@@ -490,6 +490,65 @@ fn divergence_is_an_error_naming_time_and_step() {
 }
 
 #[test]
+fn finite_states_whose_sum_overflows_are_not_a_divergence() {
+    // the quick finiteness test sums a step's states (a sum of finite states beyond f64::MAX
+    // is a false alarm the exact test dismisses): x0 = [1e308, 1.5e308] decaying as e^{-t/2},
+    // the sum above f64::MAX for the first ~66 of 200 steps; every way to keep the samples
+    // gives RK4's closed form x_k = x0 q^k (decoupled states, q the step's Taylor factor)
+    let ss = StateSpace::new(
+        DMatrix::from_diagonal_element(2, 2, -0.5),
+        DMatrix::zeros(2, 1),
+        DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+        DMatrix::zeros(1, 1),
+    )
+    .unwrap();
+    let (h, x0) = (0.01, [1e308, 1.5e308]);
+    let sim = Rk4::new(h).unwrap();
+    let mut streamed = Vec::new();
+    sim.run(
+        &ss,
+        &Zero(1),
+        &x0,
+        2.0,
+        Record::all().stream(|t, x, y| streamed.push((t, x.to_vec(), y[0]))),
+    )
+    .unwrap();
+    let stored = sim.run(&ss, &Zero(1), &x0, 2.0, Record::all()).unwrap();
+    let decimated = sim.run(&ss, &Zero(1), &x0, 2.0, Record::every(7)).unwrap();
+    let z: f64 = -0.5 * h;
+    let q = 1.0 + z + z * z / 2.0 + z.powi(3) / 6.0 + z.powi(4) / 24.0;
+    assert_eq!(streamed.len(), 201);
+    assert_eq!(stored.n_samples(), 201);
+    for (k, (t, x, y)) in streamed.iter().enumerate() {
+        for (i, xi) in x.iter().enumerate() {
+            let want = x0[i] * q.powi(k as i32);
+            assert!(
+                (xi - want).abs() <= 1e-13 * want,
+                "step {k} state {i}: {xi} vs {want}"
+            );
+            assert_eq!(
+                *xi,
+                stored.state(i)[k],
+                "step {k} state {i}: stream vs response"
+            );
+        }
+        assert_eq!(*y, x[0]);
+        assert_eq!(*t, stored.times()[k]);
+    }
+    for (j, t) in decimated.times().iter().enumerate() {
+        let k = (7 * j).min(200);
+        assert_eq!(*t, stored.times()[k]);
+        for i in 0..2 {
+            assert_eq!(
+                decimated.state(i)[j],
+                stored.state(i)[k],
+                "sample {k} state {i}"
+            );
+        }
+    }
+}
+
+#[test]
 fn a_stream_sees_no_sample_past_the_divergence_and_every_path_names_the_same_step() {
     // dx/dt = 100 x (h = 0.01, RK4 multiplies by q = 2.708.. a step; the exact hold by e):
     // a stream (checked every step, before its sample) and a response (checked every few
