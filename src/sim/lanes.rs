@@ -34,13 +34,21 @@ use nalgebra::DMatrix;
 use super::driver::{Schedule, Stepper, fail_now, times};
 use super::grid::{Grid, index_f64};
 use super::input::Input;
-use super::plumbing::Sink;
+use super::plumbing::{Sink, Storage};
 use crate::error::Result;
 
 /// Steps between two folds of the small part of the state into the large one (the small
 /// part then holds at most this many increments, so its rounding stays that many times
 /// below the state's; a fold costs a matrix–vector product).
 pub(crate) const FOLD_EVERY: usize = 64;
+
+/// Largest model whose single runs write their samples straight into a response's storage
+/// (`Lanes::store_stretch`). Measured (`bench_report`, default target, reused response):
+/// 5, 8 and 16 states ran at 10.6, 19.0 and 62 ns a step through the sink and at 12.4, 23.4
+/// and 102 straight into the storage (the state, its copies and the rows' addresses no
+/// longer fit in the registers); the dc motor (3 states) at 9.2 instead of 10–11 ns
+/// (73.7 instead of 98.7 instructions a step, callgrind).
+const MAX_STORE_N: usize = 4;
 
 /// Largest number of states run by the fixed-size stepper.
 pub(crate) const MAX_FIXED_N: usize = 16;
@@ -482,6 +490,21 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                 let stop =
                     plain_end.min(j.saturating_add((st.next_fold - st.steps).saturating_sub(1)));
                 let start = j;
+                // straight into a response's storage (one output, few states), else through
+                // the sink
+                let direct = match (&self.c[..], &du[..]) {
+                    ([row], [d]) if L == 1 && N <= MAX_STORE_N && !strict => {
+                        sink.storage().and_then(|s| {
+                            let parts = (&self.p, &st.gq, &st.xhi, row, d[0]);
+                            Self::store_stretch(parts, &mut xlo, s, (j, stop), grid.t0, dt)
+                        })
+                    }
+                    _ => None,
+                };
+                if let Some(count) = direct {
+                    sink.stored(count);
+                    j += count;
+                }
                 let mut out = Outputs {
                     c: &self.c,
                     du: &du,
@@ -531,6 +554,59 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         self.du = du;
         self.st = st;
         false
+    }
+
+    /// The plain steps `j..stop` of [`held_each`](Self::held_each) of a model with one
+    /// output, written straight into a response's storage: its rows sliced once for the
+    /// stretch, so the loop holds their addresses in registers and tests no bounds (through
+    /// the sink, a response reloads its fields after every sample's stores, which might
+    /// alias them). The same numbers as [`Outputs::emit`]. `None` when the storage is not
+    /// at sample `j + 1` or has not the room (the caller then records through the sink).
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn store_stretch(
+        (p, gq, xhi, row, d): (&[Cols<N, L>; N], &Cols<N, L>, &Cols<N, L>, &Cols<N, L>, f64),
+        xlo: &mut Cols<N, L>,
+        s: Storage<'_>,
+        (j, stop): (usize, usize),
+        t0: f64,
+        dt: f64,
+    ) -> Option<usize> {
+        let (first, ns) = (j + 1, s.ns);
+        let end = first.checked_add(stop.checked_sub(j)?)?;
+        if s.next != first || ns == 0 {
+            return None;
+        }
+        let ts = s.t.get_mut(first..end)?;
+        let ys = s.y.get_mut(first..end)?;
+        let mut rows = s.x.chunks_exact_mut(ns);
+        let mut xs: [&mut [f64]; N] = std::array::from_fn(|_| {
+            rows.next()
+                .and_then(|r| r.get_mut(first..end))
+                .unwrap_or_default()
+        });
+        let len = ts.len();
+        if ys.len() != len || xs.iter().any(|r| r.len() != len) {
+            return None;
+        }
+        // local copies: the stores below might alias what the references point to, and the
+        // state would go through memory every step
+        let (mut lo, hi, gq, row) = (*xlo, *xhi, *gq, *row);
+        for k in 0..len {
+            lo = kernel(p, &lo, &gq);
+            let x: [f64; N] = std::array::from_fn(|i| hi[i][0] + lo[i][0]);
+            let mut acc = row[0][0] * x[0];
+            for i in 1..N {
+                acc += row[i][0] * x[i];
+            }
+            ts[k] = t0 + index_f64(first + k) * dt;
+            for (r, xi) in xs.iter_mut().zip(x) {
+                r[k] = xi;
+            }
+            ys[k] = acc + d;
+        }
+        *xlo = lo;
+        Some(len)
     }
 
     /// One lane's state, materialised into `out`.

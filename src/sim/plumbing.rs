@@ -30,6 +30,18 @@ pub trait Sink {
     fn strict(&self) -> bool {
         true
     }
+    /// The storage of a sink that stores its samples (a response), for a stepping loop that
+    /// writes a stretch of samples into it itself and then says how many
+    /// ([`stored`](Self::stored)); `None` (the default) for the others.
+    #[inline(always)]
+    fn storage(&mut self) -> Option<Storage<'_>> {
+        None
+    }
+    /// `count` samples were written into [`storage`](Self::storage) from its `next` on.
+    #[inline(always)]
+    fn stored(&mut self, count: usize) {
+        let _ = count;
+    }
     /// One recorded sample of lane `lane` of a lane group (the sink of one lane, or the sinks
     /// of a group, one per lane).
     #[inline(always)]
@@ -37,6 +49,21 @@ pub trait Sink {
         let _ = lane;
         self.record(t, x, y)
     }
+}
+
+/// The storage of a sink that stores its samples ([`Sink::storage`]): times, states and
+/// outputs, each state and output a row of `ns` samples.
+pub struct Storage<'a> {
+    /// sample times (`ns`)
+    pub t: &'a mut [f64],
+    /// states, row after row (`n · ns`)
+    pub x: &'a mut [f64],
+    /// outputs, row after row (`p · ns`)
+    pub y: &'a mut [f64],
+    /// samples a row
+    pub ns: usize,
+    /// the number of the next sample (the samples before it are recorded)
+    pub next: usize,
 }
 
 /// Whether some value of `y` may not be finite: `v − v` is 0 for a finite `v` and NaN for ±∞

@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use super::plumbing::Sink;
+use super::plumbing::{Sink, Storage};
 use super::step_info::{StepInfo, StepInfoOptions};
 use crate::error::{Error, Result};
 use crate::format::{Digits, real};
@@ -172,6 +172,20 @@ impl Sink for Recorder<'_> {
     }
     fn strict(&self) -> bool {
         false // a failed run leaves the response unspecified
+    }
+    #[inline(always)]
+    fn storage(&mut self) -> Option<Storage<'_>> {
+        Some(Storage {
+            t: self.t,
+            x: self.x,
+            y: self.y,
+            ns: self.ns,
+            next: self.j,
+        })
+    }
+    #[inline(always)]
+    fn stored(&mut self, count: usize) {
+        self.j = (self.j + count).min(self.ns);
     }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {

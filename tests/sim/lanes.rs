@@ -1,7 +1,10 @@
 //! Lane batches (feature `rayon`): LTI variants of equal sizes run several in lockstep, and
 //! every variant's results equal its single run (`Rk4::run`), bit for bit — whatever its
 //! neighbours, its input (held or smooth, switching at its own times), its initial state,
-//! where the samples go, or whether a neighbour diverges.
+//! where the samples go, or whether a neighbour diverges. (Single runs of a held input that
+//! keep every sample step in loops of their own — through the sink, or straight into a
+//! response's storage — and lane groups in the general loop, so these tests hold each
+//! against the other.)
 #![cfg(feature = "rayon")]
 use dynsys::prelude::*;
 use dynsys::sim::{Each, FnInputs, OnInput, Pulse, Sine};
