@@ -34,7 +34,7 @@ use nalgebra::DMatrix;
 use super::driver::{Schedule, Stepper, fail_now, times};
 use super::grid::{Grid, index_f64};
 use super::input::Input;
-use super::plumbing::{Sink, Storage};
+use super::plumbing::{Sink, Storage, Stretch};
 use crate::error::Result;
 
 /// Steps between two folds of the small part of the state into the large one (the small
@@ -572,23 +572,13 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         t0: f64,
         dt: f64,
     ) -> Option<usize> {
-        let (first, ns) = (j + 1, s.ns);
-        let end = first.checked_add(stop.checked_sub(j)?)?;
-        if s.next != first || ns == 0 {
-            return None;
-        }
-        let ts = s.t.get_mut(first..end)?;
-        let ys = s.y.get_mut(first..end)?;
-        let mut rows = s.x.chunks_exact_mut(ns);
-        let mut xs: [&mut [f64]; N] = std::array::from_fn(|_| {
-            rows.next()
-                .and_then(|r| r.get_mut(first..end))
-                .unwrap_or_default()
-        });
+        let first = j + 1;
+        let Stretch {
+            t: ts,
+            x: mut xs,
+            y: [ys],
+        } = s.stretch::<N, 1>(first, stop.checked_sub(j)?)?;
         let len = ts.len();
-        if ys.len() != len || xs.iter().any(|r| r.len() != len) {
-            return None;
-        }
         // local copies: the stores below might alias what the references point to, and the
         // state would go through memory every step
         let (mut lo, hi, gq, row) = (*xlo, *xhi, *gq, *row);

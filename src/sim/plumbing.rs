@@ -66,6 +66,53 @@ pub struct Storage<'a> {
     pub next: usize,
 }
 
+impl<'a> Storage<'a> {
+    /// The samples `first..first + len`: their times and their state and output rows, each
+    /// `len` long, for a loop that writes them itself (sliced once: the loop holds their
+    /// addresses in registers and tests no bounds). `None` when the storage is not at sample
+    /// `first` (its `next`), or has not the room or `N` state and `P` output rows.
+    #[inline(always)]
+    pub(crate) fn stretch<const N: usize, const P: usize>(
+        self,
+        first: usize,
+        len: usize,
+    ) -> Option<Stretch<'a, N, P>> {
+        let (ns, end) = (self.ns, first.checked_add(len)?);
+        if self.next != first || ns == 0 {
+            return None;
+        }
+        let t = self.t.get_mut(first..end)?;
+        let x: [&mut [f64]; N] = rows(self.x, ns, first, end);
+        let y: [&mut [f64]; P] = rows(self.y, ns, first, end);
+        if x.iter().chain(&y).any(|r| r.len() != len) {
+            return None;
+        }
+        Some(Stretch { t, x, y })
+    }
+}
+
+/// The columns `first..end` of the first `R` rows of `ns` values in `v` (empty past its
+/// rows).
+#[inline(always)]
+fn rows<const R: usize>(v: &mut [f64], ns: usize, first: usize, end: usize) -> [&mut [f64]; R] {
+    let mut it = v.chunks_exact_mut(ns);
+    std::array::from_fn(|_| {
+        it.next()
+            .and_then(|r| r.get_mut(first..end))
+            .unwrap_or_default()
+    })
+}
+
+/// A stretch of samples of a [`Storage`] ([`Storage::stretch`]).
+pub(crate) struct Stretch<'a, const N: usize, const P: usize> {
+    /// their times
+    pub t: &'a mut [f64],
+    /// their states, a row a state
+    pub x: [&'a mut [f64]; N],
+    /// their outputs, a row an output
+    pub y: [&'a mut [f64]; P],
+}
+
 /// Whether some value of `y` may not be finite: `v − v` is 0 for a finite `v` and NaN for ±∞
 /// and NaN, summed branch-free (one subtraction and one addition a value, where a test of the
 /// exponent bits moves each value into an integer register). Exact: a sum of zeros and NaNs,
