@@ -657,7 +657,8 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
 struct Outputs<'a, const N: usize, const L: usize> {
     c: &'a [Cols<N, L>],
     du: &'a [[f64; L]],
-    y_out: &'a mut [f64],
+    /// (the vector, not a slice of it: its address is read only for several outputs)
+    y_out: &'a mut Vec<f64>,
     live: &'a [bool; L],
 }
 
