@@ -194,6 +194,22 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
         let (ga, gb) = self.held;
         // `D u` of a held input, once
         let du = d * u0;
+        // a held input recorded every step: step and sample, without consulting the schedule
+        if HELD
+            && let Some((schedule, sink)) = rec.as_mut()
+            && schedule.every() == 1
+            && schedule.next == k + 1
+        {
+            for j in k..end {
+                x = if FOH { phi * x + ga + gb } else { phi * x + ga };
+                let (_, _, t1) = times(grid, dt, j);
+                let y = c * x + du;
+                sink.record(t1, x.as_slice(), y.as_slice());
+            }
+            schedule.recorded_through(end);
+            (self.x, self.u0) = (x, u0);
+            return false;
+        }
         for j in k..end {
             if HELD {
                 x = if FOH { phi * x + ga + gb } else { phi * x + ga };
