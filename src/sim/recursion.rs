@@ -80,6 +80,40 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
     }
 }
 
+/// `Φ x + g` summed pairwise: the products of `Φ`'s columns with the state's components and
+/// the input term `g` added as a balanced tree over the `N + 1` terms (2 dependent additions
+/// a step for 2–3 states, 3 for 4), where a matrix–vector product adds the columns one after
+/// another and then `g` (`N + 1` additions). The additions of this sum are the chain each
+/// step waits on; the columns vectorise over the rows as before.
+#[inline(always)]
+fn affine<const N: usize>(
+    phi: &SMatrix<f64, N, N>,
+    x: &SVector<f64, N>,
+    g: &SVector<f64, N>,
+) -> SVector<f64, N> {
+    let p = |j: usize| -> SVector<f64, N> { phi.column(j) * x[j] };
+    match N {
+        1 => p(0) + g,
+        2 => (p(0) + g) + p(1),
+        3 => (p(0) + p(2)) + (p(1) + g),
+        4 => ((p(0) + p(1)) + (p(2) + p(3))) + g,
+        _ => phi * x + g,
+    }
+}
+
+/// The input term of a step, `Γ0 u0` (`+ Γ1 u1` for the first-order hold): the terms are
+/// added before they join `Φ x` (off the step's chain: the inputs are known before the state),
+/// so a held input's term is one vector, the same bits as a general step's with equal samples.
+#[inline(always)]
+fn input_term<const N: usize, const M: usize, const FOH: bool>(
+    g0: &SMatrix<f64, N, M>,
+    g1: &SMatrix<f64, N, M>,
+    u0: &SVector<f64, M>,
+    u1: &SVector<f64, M>,
+) -> SVector<f64, N> {
+    if FOH { g0 * u0 + g1 * u1 } else { g0 * u0 }
+}
+
 /// `src` as a fixed-size matrix (the caller guarantees the sizes match).
 fn fixed<const R: usize, const C: usize>(src: &DMatrix<f64>) -> SMatrix<f64, R, C> {
     SMatrix::<f64, R, C>::from_fn(|i, j| src[(i, j)])
@@ -95,8 +129,8 @@ struct Fixed<const N: usize, const M: usize, const P: usize, const FOH: bool> {
     x: SVector<f64, N>,
     /// the input at the start of the step (after a step: at its end)
     u0: SVector<f64, M>,
-    /// `Γ0 u0` and `Γ1 u0` of a held input (the input terms of a held step)
-    held: (SVector<f64, N>, SVector<f64, N>),
+    /// `Γ0 u0 (+ Γ1 u0)` of a held input (the input term of a held step)
+    held: SVector<f64, N>,
     /// `x`, `u0` saved for a replay
     saved: (SVector<f64, N>, SVector<f64, M>),
 }
@@ -111,7 +145,7 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Fixed<N, M
             d: fixed(r.d),
             x: SVector::<f64, N>::from_column_slice(x0),
             u0: SVector::zeros(),
-            held: (SVector::zeros(), SVector::zeros()),
+            held: SVector::zeros(),
             saved: (SVector::zeros(), SVector::zeros()),
         }
     }
@@ -124,23 +158,19 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
     // ones (`Φ x`, no product skipped), and `0 · ±∞`, `∞ − ∞` and every operation on NaN
     // are NaN; so the driver checks every few steps and replays from `save` on failure.
     const ABSORBING: bool = true;
-    // A held input's terms `Γ0 u0` (and `Γ1 u0`) are computed once ([`hold`](Stepper::hold))
-    // and a held step adds them: the numbers of the general step with equal samples (the same
-    // products, added in the same order), without evaluating the input or multiplying by it
-    // (callgrind, dc motor, samples kept every step: 91 instead of 102 instructions a step
-    // for Zoh and a discrete model's recursion, 93 instead of 108 for Foh).
+    // A held input's term `Γ0 u0 (+ Γ1 u0)` is computed once ([`hold`](Stepper::hold)) and a
+    // held step adds it: the numbers of the general step with equal samples (the same input
+    // term, summed with `Φ x` in the same order: [`affine`]), without evaluating the input or
+    // multiplying by it (callgrind, dc motor, samples kept every step: 91 instead of 102
+    // instructions a step for Zoh and a discrete model's recursion, 93 instead of 108 for Foh,
+    // when this was added).
     const HOLDS: bool = true;
     fn hold(&mut self) {
-        self.held = (self.g0 * self.u0, self.g1 * self.u0);
+        self.held = input_term::<N, M, FOH>(&self.g0, &self.g1, &self.u0, &self.u0);
     }
     #[inline(always)]
     fn advance_held<I: Input + ?Sized>(&mut self, _: &I, _: f64, _: f64, _: f64, _: f64) {
-        let (ga, gb) = self.held;
-        self.x = if FOH {
-            self.phi * self.x + ga + gb
-        } else {
-            self.phi * self.x + ga
-        };
+        self.x = affine(&self.phi, &self.x, &self.held);
     }
     fn save(&mut self) {
         self.saved = (self.x, self.u0);
@@ -156,11 +186,8 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
     fn advance<I: Input + ?Sized>(&mut self, input: &I, _t: f64, _tm: f64, t1: f64, _dt: f64) {
         let mut u1 = SVector::<f64, M>::zeros();
         input.eval(t1, u1.as_mut_slice());
-        self.x = if FOH {
-            self.phi * self.x + self.g0 * self.u0 + self.g1 * u1
-        } else {
-            self.phi * self.x + self.g0 * self.u0
-        };
+        let g = input_term::<N, M, FOH>(&self.g0, &self.g1, &self.u0, &u1);
+        self.x = affine(&self.phi, &self.x, &g);
         self.u0 = u1;
     }
     #[inline(always)]
@@ -191,7 +218,7 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
         }
         let (phi, g0, g1, c, d) = (self.phi, self.g0, self.g1, self.c, self.d);
         let (mut x, mut u0) = (self.x, self.u0);
-        let (ga, gb) = self.held;
+        let g = self.held;
         // `D u` of a held input, once
         let du = d * u0;
         // a held input recorded every step: step and sample, without consulting the schedule
@@ -201,7 +228,7 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
             && schedule.next == k + 1
         {
             for j in k..end {
-                x = if FOH { phi * x + ga + gb } else { phi * x + ga };
+                x = affine(&phi, &x, &g);
                 let (_, _, t1) = times(grid, dt, j);
                 let y = c * x + du;
                 sink.record(t1, x.as_slice(), y.as_slice());
@@ -212,16 +239,12 @@ impl<const N: usize, const M: usize, const P: usize, const FOH: bool> Stepper
         }
         for j in k..end {
             if HELD {
-                x = if FOH { phi * x + ga + gb } else { phi * x + ga };
+                x = affine(&phi, &x, &g);
             } else {
                 let (_, _, t1) = times(grid, dt, j);
                 let mut u1 = SVector::<f64, M>::zeros();
                 input.eval(t1, u1.as_mut_slice());
-                x = if FOH {
-                    phi * x + g0 * u0 + g1 * u1
-                } else {
-                    phi * x + g0 * u0
-                };
+                x = affine(&phi, &x, &input_term::<N, M, FOH>(&g0, &g1, &u0, &u1));
                 u0 = u1;
             }
             if let Some((schedule, sink)) = rec.as_mut()
