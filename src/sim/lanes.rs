@@ -359,24 +359,30 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         mut rec: Option<(&mut Schedule, &mut K)>,
         mut check: Option<(&mut [Result<()>], &mut usize)>,
     ) -> bool {
+        if let Some((schedule, sink)) = rec.as_mut()
+            && check.is_none()
+            && schedule.every() == 1
+            && schedule.next == k + 1
+            && let Some(count) = self.smooth_store(input, grid, dt, (k, end), *sink)
+        {
+            sink.stored(count);
+            schedule.recorded_through(end);
+            return false;
+        }
         let mut st = self.st;
         let mut xlo = st.xlo;
         let (n0, n1, n2) = (self.n0[0], self.n1[0], self.n2[0]);
         let mut u0 = self.u0[0];
         let mut du = std::mem::take(&mut self.du);
         for j in k..end {
-            let (_, tm, t1) = times(grid, dt, j);
-            let um = self.sample_one(input, tm);
-            let u1 = self.sample_one(input, t1);
-            let g = add(&add(&scale(&n0, &u0), &scale(&n1, &um)), &scale(&n2, &u1));
-            xlo = kernel(&self.p, &xlo, &add(&g, &st.q));
-            u0 = u1;
-            st.steps += 1;
-            if st.any_resting || st.steps == st.next_fold {
-                st.xlo = xlo;
-                bookkeeping(&self.p, &self.g, &mut st);
-                xlo = st.xlo;
-            }
+            let t1 = self.smooth_step(
+                input,
+                (grid, dt, j),
+                (&n0, &n1, &n2),
+                &mut st,
+                &mut xlo,
+                &mut u0,
+            );
             if let Some((status, live)) = check.as_mut()
                 && any_bad(&self.live, &st.xhi, &xlo)
             {
@@ -406,6 +412,101 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         self.u0[0] = u0;
         self.du = du;
         false
+    }
+
+    /// Step `j` of a model with one input under a smooth input, on local copies (the loops of
+    /// [`smooth_one_input`](Self::smooth_one_input) and [`smooth_store`](Self::smooth_store)):
+    /// the input sampled at the step's middle and end (`u0`, its start, kept from the step
+    /// before, then advanced), the input term `N0 u0 + N1 um + N2 u1`, the kernel, and the
+    /// fold when due. Returns the step's end time. The operations of
+    /// [`general_step`](Self::general_step) with `m = 1`, in the same order.
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn smooth_step<I: Input + ?Sized>(
+        &self,
+        input: &I,
+        (grid, dt, j): (&Grid, f64, usize),
+        (n0, n1, n2): (&Cols<N, L>, &Cols<N, L>, &Cols<N, L>),
+        st: &mut State<N, L>,
+        xlo: &mut Cols<N, L>,
+        u0: &mut [f64; L],
+    ) -> f64 {
+        let (_, tm, t1) = times(grid, dt, j);
+        let um = self.sample_one(input, tm);
+        let u1 = self.sample_one(input, t1);
+        let g = add(&add(&scale(n0, u0), &scale(n1, &um)), &scale(n2, &u1));
+        *xlo = kernel(&self.p, xlo, &add(&g, &st.q));
+        *u0 = u1;
+        st.steps += 1;
+        if st.any_resting || st.steps == st.next_fold {
+            st.xlo = *xlo;
+            bookkeeping(&self.p, &self.g, st);
+            *xlo = st.xlo;
+        }
+        t1
+    }
+
+    /// The steps `k..end` of [`smooth_one_input`](Self::smooth_one_input) of a single run of
+    /// few states with one output that records every step into a response: the samples
+    /// written straight into its storage (rows sliced once: addresses in registers, no
+    /// bounds tests, where the sink tests its bounds and reloads its rows every sample).
+    /// Returns how many samples it wrote, `None` (nothing done) when the sink has no storage
+    /// or not the room. The same operations in the same order, so the same numbers.
+    #[inline(always)]
+    fn smooth_store<I: Input + ?Sized, K: Sink>(
+        &mut self,
+        input: &I,
+        grid: &Grid,
+        dt: f64,
+        (k, end): (usize, usize),
+        sink: &mut K,
+    ) -> Option<usize> {
+        if L != 1 || N > MAX_STORE_N {
+            return None;
+        }
+        let (&[row], &[d]) = (&self.c[..], &self.d[..]) else {
+            return None;
+        };
+        let Stretch {
+            t: ts,
+            x: mut xs,
+            y: [ys],
+        } = sink
+            .storage()?
+            .stretch::<N, 1>(k + 1, end.checked_sub(k)?)?;
+        let mut st = self.st;
+        let mut xlo = st.xlo;
+        let (n0, n1, n2) = (self.n0[0], self.n1[0], self.n2[0]);
+        let mut u0 = self.u0[0];
+        for (i, j) in (k..end).enumerate() {
+            let t1 = self.smooth_step(
+                input,
+                (grid, dt, j),
+                (&n0, &n1, &n2),
+                &mut st,
+                &mut xlo,
+                &mut u0,
+            );
+            // the sample, as `Outputs::emit` makes it
+            let x: [f64; N] = std::array::from_fn(|r| st.xhi[r][0] + xlo[r][0]);
+            let mut acc = row[0][0] * x[0];
+            for r in 1..N {
+                acc += row[r][0] * x[r];
+            }
+            ts[i] = t1;
+            for (xr, xi) in xs.iter_mut().zip(x) {
+                xr[i] = xi;
+            }
+            ys[i] = acc + d[0] * u0[0];
+        }
+        st.xlo = xlo;
+        self.st = st;
+        self.u0[0] = u0;
+        // `D u` of the last sample, as the general loop leaves it
+        for (dr, dd) in self.du.iter_mut().zip(&self.d) {
+            *dr = std::array::from_fn(|l| dd[l] * u0[l]);
+        }
+        Some(ts.len())
     }
 
     /// [`run_steps`](Stepper::run_steps) of held steps, nothing checked inside, samples kept

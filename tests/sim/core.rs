@@ -119,6 +119,59 @@ fn in_place_twin_is_bit_identical() {
     }
 }
 
+/// A smooth (not held) input recorded every step: the samples of a response (written
+/// straight into its storage for 1–4 states and one output) are those a stream is handed, bit
+/// for bit — times, states and outputs — over many folds of the state (64 steps each) and the
+/// grid's last step (`t_end`); 5 states and two outputs take the sink's path as controls.
+#[test]
+fn smooth_inputs_stored_equal_streamed_bit_for_bit() {
+    let mut rng = Rng::new(23);
+    let sim = Rk4::new(1e-3).unwrap();
+    for &(n, p) in &[(1, 1), (2, 1), (3, 1), (4, 1), (5, 1), (3, 2)] {
+        let ss = random_stable(&mut rng, n, 1, p, 0.3);
+        let x0: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+        let u = dynsys::sim::Sine {
+            amplitude: 1.5,
+            omega: 7.0,
+            phase: 0.3,
+        };
+        // t_end not a whole number of steps: the last step is shorter
+        let t_end = 0.9005;
+        let r = sim.run(&ss, &u, &x0, t_end, Record::all()).unwrap();
+        let mut seen: Vec<(u64, Vec<u64>, Vec<u64>)> = Vec::new();
+        sim.run(
+            &ss,
+            &u,
+            &x0,
+            t_end,
+            Record::all().stream(|t, x, y| {
+                let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect();
+                seen.push((t.to_bits(), bits(x), bits(y)));
+            }),
+        )
+        .unwrap();
+        assert_eq!(seen.len(), r.n_samples(), "size {n}/{p}");
+        assert!(r.n_samples() > 5 * 64);
+        for (k, (t, x, y)) in seen.iter().enumerate() {
+            assert_eq!(*t, r.times()[k].to_bits(), "size {n}/{p}, sample {k}: time");
+            for (i, xi) in x.iter().enumerate() {
+                assert_eq!(
+                    *xi,
+                    r.state(i)[k].to_bits(),
+                    "size {n}/{p}, sample {k}: x{i}"
+                );
+            }
+            for (i, yi) in y.iter().enumerate() {
+                assert_eq!(
+                    *yi,
+                    r.output(i)[k].to_bits(),
+                    "size {n}/{p}, sample {k}: y{i}"
+                );
+            }
+        }
+    }
+}
+
 /// Helper: one signal on input `i` of `m`.
 trait On: Sized + dynsys::sim::Input {
     fn on(self, index: usize, n: usize) -> OnInput<Self> {
