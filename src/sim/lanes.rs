@@ -437,12 +437,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         let g = add(&add(&scale(n0, u0), &scale(n1, &um)), &scale(n2, &u1));
         *xlo = kernel(&self.p, xlo, &add(&g, &st.q));
         *u0 = u1;
-        st.steps += 1;
-        if st.any_resting || st.steps == st.next_fold {
-            st.xlo = *xlo;
-            bookkeeping(&self.p, &self.g, st);
-            *xlo = st.xlo;
-        }
+        after_step_local(&self.p, &self.g, st, xlo);
         t1
     }
 
@@ -540,12 +535,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                 j += free;
             }
             xlo = kernel(&self.p, &xlo, &st.gq);
-            st.steps += 1;
-            if st.any_resting || st.steps == st.next_fold {
-                st.xlo = xlo;
-                bookkeeping(&self.p, &self.g, &mut st);
-                xlo = st.xlo;
-            }
+            after_step_local(&self.p, &self.g, &mut st, &mut xlo);
             if let Some((schedule, sink)) = rec.as_mut()
                 && j + 1 == schedule.next
             {
@@ -628,12 +618,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
             }
             // the general loop's step (`run_steps`)
             xlo = kernel(&self.p, &xlo, &st.gq);
-            st.steps += 1;
-            if st.any_resting || st.steps == st.next_fold {
-                st.xlo = xlo;
-                bookkeeping(&self.p, &self.g, &mut st);
-                xlo = st.xlo;
-            }
+            after_step_local(&self.p, &self.g, &mut st, &mut xlo);
             if let Some((status, live)) = check.as_mut()
                 && any_bad(&self.live, &st.xhi, &xlo)
             {
@@ -930,6 +915,23 @@ fn after_step<const N: usize, const L: usize>(
     }
 }
 
+/// [`after_step`] for a stepping loop that keeps the small part `x̃` in a local of its own
+/// (`xlo`, in registers): `st` sees it only for the rare part.
+#[inline(always)]
+fn after_step_local<const N: usize, const L: usize>(
+    p: &[[[f64; L]; N]; N],
+    g: &[[f64; L]; N],
+    st: &mut State<N, L>,
+    xlo: &mut Cols<N, L>,
+) {
+    st.steps += 1;
+    if st.any_resting || st.steps == st.next_fold {
+        st.xlo = *xlo;
+        bookkeeping(p, g, st);
+        *xlo = st.xlo;
+    }
+}
+
 /// The rare part of [`after_step`]: resting lanes and folds.
 #[inline(always)]
 fn bookkeeping<const N: usize, const L: usize>(
@@ -1063,12 +1065,7 @@ impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
                 xlo = kernel(&self.p, &xlo, &gq);
                 std::mem::swap(&mut self.u0, &mut self.u1);
             }
-            st.steps += 1;
-            if st.any_resting || st.steps == st.next_fold {
-                st.xlo = xlo;
-                bookkeeping(&self.p, &self.g, &mut st);
-                xlo = st.xlo;
-            }
+            after_step_local(&self.p, &self.g, &mut st, &mut xlo);
             if let Some((status, live)) = check.as_mut()
                 && any_bad(&self.live, &st.xhi, &xlo)
             {
