@@ -4,43 +4,24 @@
 //! stepper with one lane, so a variant in a lane group gives the numbers of its single run,
 //! bit for bit: every lane does the same operations in the same order.
 //!
-//! # The step in split form
-//! With `P = M − I` (computed directly by the stage kernel, see [`LtiPropagator`]) and
-//! `g = N0 u(t) + N1 u(t + h/2) + N2 u(t + h)` the RK4 step is the increment
-//! `x⁺ = x + P x + g`. The state is kept as a sum `x = X + x̃` of a part `X` that changes
-//! every [`FOLD_EVERY`] steps only and a small part `x̃` that takes the increments:
-//! ```text
-//! x̃⁺ = P x̃ + ((g + q) + x̃),    q = P X   (computed when X changes)
-//! ```
-//! Every [`FOLD_EVERY`] steps `X` absorbs `x̃` exactly (`X + x̃ = X' + x̃'` by Knuth's two-sum)
-//! and `q` is recomputed. The folds of a lane are counted from the step its state leaves
-//! exact rest (`x = 0`, if it starts there), so a run from rest whose input starts later is
-//! the earlier run shifted, to the bit (what exact delays of whole steps rely on); each lane
-//! of a group keeps its own count. The increments are rounded at the scale of `x̃` — a few steps' worth
-//! of change — instead of the scale of `x`, so long runs with small steps do not drift by
-//! rounding (the step as `x⁺ = M x + …` loses the digits of `hA` in `M`'s entries near 1, the
-//! plain increment form rounds at `|x|` every step); and the step costs the same as `M x + g`
-//! on the critical path: `x̃` joins the sum as a leaf next to `g + q`, not after it. The
-//! sum over `j` of `P_ij x̃_j` and that leaf is a fixed tree (up to four partial sums of every
-//! fourth column, then pairs), the same in every lane.
+//! # The step
+//! Every lane takes the RK4 step in split form `x = X + x̃` (module [`split`](super::split):
+//! the state, the kernel, the quick finiteness test, the folds), the same operations in the
+//! same order in every lane.
 //!
 //! A held input (the driver says so) computes `g` once with `u(t) = u(t + h/2) = u(t + h)`:
 //! the numbers of the general step with equal samples, one input term a step.
-//!
-//! [`LtiPropagator`]: super::lti::LtiPropagator
 
 use nalgebra::DMatrix;
 
 use super::driver::{Schedule, Stepper, fail_now, times};
 use super::grid::{Grid, index_f64};
 use super::input::Input;
-use super::plumbing::{Sink, Storage, Stretch};
+use super::plumbing::{Sink, Storage};
+use super::split::{
+    Cols, FOLD_EVERY, State, add, after_step, after_step_local, any_bad, fold, kernel, scale,
+};
 use crate::error::Result;
-
-/// Steps between two folds of the small part of the state into the large one (the small
-/// part then holds at most this many increments, so its rounding stays that many times
-/// below the state's; a fold costs a matrix–vector product).
-pub(crate) const FOLD_EVERY: usize = 64;
 
 /// Largest model whose single runs write their samples straight into a response's storage
 /// (`Lanes::store_stretch`). Measured (`bench_report`, default target, reused response):
@@ -52,14 +33,6 @@ const MAX_STORE_N: usize = 4;
 
 /// Largest number of states run by the fixed-size stepper.
 pub(crate) const MAX_FIXED_N: usize = 16;
-
-/// `a + b = s + e` exactly, `s = fl(a + b)` (Knuth's two-sum, any order of magnitudes).
-#[inline(always)]
-pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
-    let s = a + b;
-    let bb = s - a;
-    (s, (a - (s - bb)) + (b - bb))
-}
 
 /// Where a lane's input samples come from: the input the driver hands the stepper (a single
 /// run), or the lane's own input (a lane group).
@@ -132,28 +105,8 @@ pub(crate) struct LaneParts<'a> {
     pub x0: &'a [f64],
 }
 
-/// The state of a lane group (what a replay restores).
-#[derive(Clone, Copy)]
-struct State<const N: usize, const L: usize> {
-    /// the large part `X` of the state
-    xhi: [[f64; L]; N],
-    /// the small part `x̃`
-    xlo: [[f64; L]; N],
-    /// `q = P X`
-    q: [[f64; L]; N],
-    /// `g + q` of a held input
-    gq: [[f64; L]; N],
-    /// steps done
-    steps: usize,
-    /// the step after which lane `l` folds next, and the earliest of them
-    fold_at: [usize; L],
-    next_fold: usize,
-    /// lanes still exactly at rest since the start (their fold count has not begun)
-    resting: [bool; L],
-    any_resting: bool,
-}
-
-/// The fixed-size stepper of `L` lanes of `N` states (module docs). Inputs and outputs are
+/// The fixed-size stepper of `L` lanes of `N` states (module docs, and the split form of
+/// [`split`](super::split)). Inputs and outputs are
 /// any number (their terms are off the critical path of a step).
 pub(crate) struct Lanes<const N: usize, const L: usize, S> {
     /// `P = M − I`, `[column j][row i][lane]`
@@ -462,11 +415,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         let (&[row], &[d]) = (&self.c[..], &self.d[..]) else {
             return None;
         };
-        let Stretch {
-            t: ts,
-            x: mut xs,
-            y: [ys],
-        } = sink
+        let mut stretch = sink
             .storage()?
             .stretch::<N, 1>(k + 1, end.checked_sub(k)?)?;
         let mut st = self.st;
@@ -482,17 +431,8 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                 &mut xlo,
                 &mut u0,
             );
-            // the sample, as `Outputs::emit` makes it
-            let x: [f64; N] = std::array::from_fn(|r| st.xhi[r][0] + xlo[r][0]);
-            let mut acc = row[0][0] * x[0];
-            for r in 1..N {
-                acc += row[r][0] * x[r];
-            }
-            ts[i] = t1;
-            for (xr, xi) in xs.iter_mut().zip(x) {
-                xr[i] = xi;
-            }
-            ys[i] = acc + d[0] * u0[0];
+            let x = lane_state(&st.xhi, &xlo, 0);
+            stretch.put(i, t1, x, [row_times(&row, &x, 0) + d[0] * u0[0]]);
         }
         st.xlo = xlo;
         self.st = st;
@@ -501,7 +441,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         for (dr, dd) in self.du.iter_mut().zip(&self.d) {
             *dr = std::array::from_fn(|l| dd[l] * u0[l]);
         }
-        Some(ts.len())
+        Some(stretch.t.len())
     }
 
     /// [`run_steps`](Stepper::run_steps) of held steps, nothing checked inside, samples kept
@@ -659,27 +599,16 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         dt: f64,
     ) -> Option<usize> {
         let first = j + 1;
-        let Stretch {
-            t: ts,
-            x: mut xs,
-            y: [ys],
-        } = s.stretch::<N, 1>(first, stop.checked_sub(j)?)?;
-        let len = ts.len();
+        let mut stretch = s.stretch::<N, 1>(first, stop.checked_sub(j)?)?;
+        let len = stretch.t.len();
         // local copies: the stores below might alias what the references point to, and the
         // state would go through memory every step
         let (mut lo, hi, gq, row) = (*xlo, *xhi, *gq, *row);
         for k in 0..len {
             lo = kernel(p, &lo, &gq);
-            let x: [f64; N] = std::array::from_fn(|i| hi[i][0] + lo[i][0]);
-            let mut acc = row[0][0] * x[0];
-            for i in 1..N {
-                acc += row[i][0] * x[i];
-            }
-            ts[k] = t0 + index_f64(first + k) * dt;
-            for (r, xi) in xs.iter_mut().zip(x) {
-                r[k] = xi;
-            }
-            ys[k] = acc + d;
+            let x = lane_state(&hi, &lo, 0);
+            let t = t0 + index_f64(first + k) * dt;
+            stretch.put(k, t, x, [row_times(&row, &x, 0) + d]);
         }
         *xlo = lo;
         Some(len)
@@ -687,8 +616,9 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
 
     /// One lane's state, materialised into `out`.
     fn state_into(&self, l: usize, out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.st.xhi[i][l] + self.st.xlo[i][l];
+        let x = lane_state(&self.st.xhi, &self.st.xlo, l);
+        for (o, xi) in out.iter_mut().zip(x) {
+            *o = xi;
         }
     }
 
@@ -717,11 +647,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         let mut x = [0.0; N];
         self.state_into(0, &mut x);
         for ((yr, row), dr) in y.iter_mut().zip(&self.c).zip(&du) {
-            let mut acc = row[0][0] * x[0];
-            for j in 1..N {
-                acc += row[j][0] * x[j];
-            }
-            *yr = acc + dr[0];
+            *yr = row_times(row, &x, 0) + dr[0];
         }
         self.du = du;
         self.um = um;
@@ -755,24 +681,15 @@ impl<const N: usize, const L: usize> Outputs<'_, N, L> {
         for l in 0..L {
             // (one lane: a single run, which ends when its lane fails)
             if L == 1 || self.live[l] {
-                let x: [f64; N] = std::array::from_fn(|i| xhi[i][l] + xlo[i][l]);
+                let x = lane_state(xhi, xlo, l);
                 if let ([row], [d]) = (self.c, self.du) {
                     // one output (the common case): sizes known to the compiler
-                    let mut acc = row[0][l] * x[0];
-                    for j in 1..N {
-                        acc += row[j][l] * x[j];
-                    }
-                    sink.record_lane(l, t, &x, &[acc + d[l]]);
+                    sink.record_lane(l, t, &x, &[row_times(row, &x, l) + d[l]]);
                     continue;
                 }
                 let (c, du) = (self.c, self.du);
                 for r in 0..self.y_out.len().min(c.len()).min(du.len()) {
-                    let row = &c[r];
-                    let mut acc = row[0][l] * x[0];
-                    for j in 1..N {
-                        acc += row[j][l] * x[j];
-                    }
-                    self.y_out[r] = acc + du[r][l];
+                    self.y_out[r] = row_times(&c[r], &x, l) + du[r][l];
                 }
                 sink.record_lane(l, t, &x, &*self.y_out);
             }
@@ -780,188 +697,25 @@ impl<const N: usize, const L: usize> Outputs<'_, N, L> {
     }
 }
 
-/// `N` rows of `L` lanes: a column of a matrix, or a vector, across the lanes.
-type Cols<const N: usize, const L: usize> = [[f64; L]; N];
-
-/// `a + b`, elementwise (over rows and lanes alike: one dimension for the vectoriser).
+/// Lane `l`'s state `X + x̃`, as every sample and every output makes it.
 #[inline(always)]
-fn add<const N: usize, const L: usize>(a: &Cols<N, L>, b: &Cols<N, L>) -> Cols<N, L> {
-    std::array::from_fn(|i| std::array::from_fn(|l| a[i][l] + b[i][l]))
-}
-
-/// `col · x`: the column `col` of every lane times that lane's scalar `x`.
-#[inline(always)]
-fn scale<const N: usize, const L: usize>(col: &Cols<N, L>, x: &[f64; L]) -> Cols<N, L> {
-    std::array::from_fn(|i| std::array::from_fn(|l| col[i][l] * x[l]))
-}
-
-/// `P x̃ + (gq + x̃)`, the new small part: up to four partial sums of the columns
-/// `j ≡ c (mod 4)` (each in increasing `j`), then pairs with the leaf `gq + x̃` (module docs).
-/// Whole columns at a time, so the same operations vectorise over the rows of one lane and
-/// over the lanes of a group.
-#[inline(always)]
-fn kernel<const N: usize, const L: usize>(
-    p: &[Cols<N, L>; N],
-    x: &Cols<N, L>,
-    gq: &Cols<N, L>,
-) -> Cols<N, L> {
-    let k = if N < 4 { N } else { 4 };
-    let part = |c: usize| part_sum(p, x, c, k);
-    let leaf = add(gq, x);
-    match k {
-        1 => add(&part(0), &leaf),
-        2 => add(&add(&part(0), &leaf), &part(1)),
-        3 => add(&add(&part(0), &part(2)), &add(&part(1), &leaf)),
-        _ => add(
-            &add(&add(&part(0), &part(3)), &part(2)),
-            &add(&part(1), &leaf),
-        ),
-    }
-}
-
-/// The partial sum `Σ P_j x_j` over the columns `j = c, c + k, c + 2k, …` (in increasing `j`)
-/// of [`kernel`]; a function of its own so it is inlined (a closure was not, measured).
-#[inline(always)]
-fn part_sum<const N: usize, const L: usize>(
-    p: &[Cols<N, L>; N],
-    x: &Cols<N, L>,
-    c: usize,
-    k: usize,
-) -> Cols<N, L> {
-    let mut s = scale(&p[c], &x[c]);
-    let mut j = c + k;
-    while j < N {
-        s = add(&s, &scale(&p[j], &x[j]));
-        j += k;
-    }
-    s
-}
-
-/// Whether a live lane's state `X + x̃` may not be finite: the quick test of a step, branch-free
-/// over the lanes. Each lane's sum `s = Σ_i x_i` is finite when every `x_i` is, so `s − s` is
-/// 0, and NaN when some `x_i` is ±∞ or NaN; the lanes' `s − s` summed are 0 or NaN. A false
-/// alarm (a sum of finite states that overflows, beyond 1e308) only sends the step to the
-/// exact test per state of the callers ([`fail_now`]). Arithmetic instead of a test of the
-/// exponent bits per state, which moves every value into an integer register: 14 instead of 28
-/// instructions a step for the dc motor (callgrind).
-#[inline(always)]
-#[allow(clippy::eq_op)] // s − s is the test (0 or NaN)
-fn any_bad<const N: usize, const L: usize>(
-    live: &[bool; L],
+fn lane_state<const N: usize, const L: usize>(
     xhi: &Cols<N, L>,
     xlo: &Cols<N, L>,
-) -> bool {
-    // sums from −0 (the identity of +: the compiler drops the first addition)
-    let mut s = [-0.0; L];
-    for i in 0..N {
-        for l in 0..L {
-            s[l] += xhi[i][l] + xlo[i][l];
-        }
-    }
-    let mut d = -0.0;
-    for l in 0..L {
-        // (one lane: a single run, which ends when its lane fails)
-        d += if L == 1 || live[l] { s[l] - s[l] } else { 0.0 };
-    }
-    // d is 0 or NaN: one self-comparison
-    d.is_nan()
+    l: usize,
+) -> [f64; N] {
+    std::array::from_fn(|i| xhi[i][l] + xlo[i][l])
 }
 
-/// Folds the lanes in `due`: `X, x̃ ← two_sum(X, x̃)`, `q = P X`, `g + q`.
+/// Lane `l`'s `c x` for the output row `row` (`D u` not added), summed in increasing `j`:
+/// one definition for every path that makes an output, so they give the same bits.
 #[inline(always)]
-fn fold<const N: usize, const L: usize>(
-    p: &[[[f64; L]; N]; N],
-    g: &[[f64; L]; N],
-    st: &mut State<N, L>,
-    due: [bool; L],
-) {
-    for i in 0..N {
-        for (l, &d) in due.iter().enumerate() {
-            if d {
-                (st.xhi[i][l], st.xlo[i][l]) = two_sum(st.xhi[i][l], st.xlo[i][l]);
-            }
-        }
+fn row_times<const N: usize, const L: usize>(row: &Cols<N, L>, x: &[f64; N], l: usize) -> f64 {
+    let mut acc = row[0][l] * x[0];
+    for j in 1..N {
+        acc += row[j][l] * x[j];
     }
-    let mut q = [[0.0; L]; N];
-    for (col, xj) in p.iter().zip(&st.xhi) {
-        for (qi, pij) in q.iter_mut().zip(col) {
-            for l in 0..L {
-                qi[l] += pij[l] * xj[l];
-            }
-        }
-    }
-    for i in 0..N {
-        for l in 0..L {
-            if due[l] {
-                st.q[i][l] = q[i][l];
-                st.gq[i][l] = g[i][l] + q[i][l];
-            }
-        }
-    }
-}
-
-/// After a step: lanes at rest that still are restart their fold count, the others stop
-/// resting; the lanes whose count is up fold. (Inlined, as all of a step: a call inside the
-/// stepping loop would keep the state in memory instead of registers.)
-#[inline(always)]
-fn after_step<const N: usize, const L: usize>(
-    p: &[[[f64; L]; N]; N],
-    g: &[[f64; L]; N],
-    st: &mut State<N, L>,
-) {
-    st.steps += 1;
-    if st.any_resting || st.steps == st.next_fold {
-        bookkeeping(p, g, st);
-    }
-}
-
-/// [`after_step`] for a stepping loop that keeps the small part `x̃` in a local of its own
-/// (`xlo`, in registers): `st` sees it only for the rare part.
-#[inline(always)]
-fn after_step_local<const N: usize, const L: usize>(
-    p: &[[[f64; L]; N]; N],
-    g: &[[f64; L]; N],
-    st: &mut State<N, L>,
-    xlo: &mut Cols<N, L>,
-) {
-    st.steps += 1;
-    if st.any_resting || st.steps == st.next_fold {
-        st.xlo = *xlo;
-        bookkeeping(p, g, st);
-        *xlo = st.xlo;
-    }
-}
-
-/// The rare part of [`after_step`]: resting lanes and folds.
-#[inline(always)]
-fn bookkeeping<const N: usize, const L: usize>(
-    p: &[[[f64; L]; N]; N],
-    g: &[[f64; L]; N],
-    st: &mut State<N, L>,
-) {
-    if st.any_resting {
-        for l in 0..L {
-            if st.resting[l] {
-                if (0..N).all(|i| st.xlo[i][l] == 0.0) {
-                    st.fold_at[l] = st.steps + FOLD_EVERY;
-                } else {
-                    st.resting[l] = false;
-                }
-            }
-        }
-        st.any_resting = st.resting.iter().any(|r| *r);
-        st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
-    }
-    if st.steps == st.next_fold {
-        let due = std::array::from_fn(|l| st.fold_at[l] == st.steps);
-        for (f, d) in st.fold_at.iter_mut().zip(due) {
-            if d {
-                *f += FOLD_EVERY;
-            }
-        }
-        st.next_fold = st.fold_at.iter().copied().fold(usize::MAX, usize::min);
-        fold(p, g, st, due);
-    }
+    acc
 }
 
 impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {

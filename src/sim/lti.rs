@@ -45,8 +45,9 @@ use super::driver::{Stepper, drive, drive_lanes};
 use super::grid::Grid;
 use super::input::Input;
 use super::kernel::{Stages, increment, stages};
-use super::lanes::{Driven, FOLD_EVERY, LaneParts, Lanes, MAX_FIXED_N, PerLane, Sampler, two_sum};
+use super::lanes::{Driven, LaneParts, Lanes, MAX_FIXED_N, PerLane, Sampler};
 use super::plumbing::{LaneSinks, Sink, Start};
+use super::split::{FOLD_EVERY, two_sum};
 use crate::error::{Error, Result};
 use crate::ss::StateSpace;
 

@@ -76,6 +76,7 @@ pub mod response;
 mod rk4;
 mod scalar;
 mod simulator;
+mod split;
 pub mod stability;
 pub mod step_info;
 mod system;

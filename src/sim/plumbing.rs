@@ -113,6 +113,20 @@ pub(crate) struct Stretch<'a, const N: usize, const P: usize> {
     pub y: [&'a mut [f64]; P],
 }
 
+impl<const N: usize, const P: usize> Stretch<'_, N, P> {
+    /// Writes sample `i` of the stretch: its time, state and outputs.
+    #[inline(always)]
+    pub fn put(&mut self, i: usize, t: f64, x: [f64; N], y: [f64; P]) {
+        self.t[i] = t;
+        for (r, v) in self.x.iter_mut().zip(x) {
+            r[i] = v;
+        }
+        for (r, v) in self.y.iter_mut().zip(y) {
+            r[i] = v;
+        }
+    }
+}
+
 /// Whether some value of `y` may not be finite: `v − v` is 0 for a finite `v` and NaN for ±∞
 /// and NaN, summed branch-free (one subtraction and one addition a value, where a test of the
 /// exponent bits moves each value into an integer register). Exact: a sum of zeros and NaNs,
