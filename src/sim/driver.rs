@@ -30,9 +30,11 @@ use super::input::Input;
 use super::plumbing::Sink;
 use crate::error::{Error, Result};
 
-/// Steps between two finiteness checks of an absorbing stepper (the replay after a failure
-/// redoes at most this many steps; a check costs a pass over the state).
-pub(crate) const CHECK_EVERY: usize = 64;
+/// Steps between two finiteness checks of an absorbing stepper: the length of a block of the
+/// driver. A block costs the state's save for the replay, a pass over the state and the plan
+/// of the next block, about 430 instructions (callgrind, dc motor: 6.7 a step at 64 steps a
+/// block, 0.4 at 1024); the replay after a failure redoes at most this many steps, once.
+pub(crate) const CHECK_EVERY: usize = 1024;
 
 /// What advances a run by one step. Its state and its input samples live inside it, so each
 /// stepper samples the input straight into the storage its arithmetic reads (the LTI fast

@@ -24,7 +24,7 @@ use super::split::{
 use crate::error::Result;
 
 /// Largest model whose single runs write their samples straight into a response's storage
-/// (`Lanes::store_stretch`). Measured (`bench_report`, default target, reused response):
+/// (`Lanes::store_run`). Measured (`bench_report`, default target, reused response):
 /// 5, 8 and 16 states ran at 10.6, 19.0 and 62 ns a step through the sink and at 12.4, 23.4
 /// and 102 straight into the storage (the state, its copies and the rows' addresses no
 /// longer fit in the registers); the dc motor (3 states) at 9.2 instead of 10–11 ns
@@ -517,17 +517,21 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         let mut j = k;
         while j < end {
             if !st.any_resting {
-                // steps j.. up to the step before the next fold
-                let stop =
-                    plain_end.min(j.saturating_add((st.next_fold - st.steps).saturating_sub(1)));
-                let start = j;
-                // straight into a response's storage (one output, few states), else through
-                // the sink
+                // straight into a response's storage (one output, few states), folds
+                // included, up to the grid's last step; else through the sink
                 let direct = match (&self.c[..], &du[..]) {
                     ([row], [d]) if L == 1 && N <= MAX_STORE_N && !strict => {
                         sink.storage().and_then(|s| {
-                            let parts = (&self.p, &st.gq, &st.xhi, row, d[0]);
-                            Self::store_stretch(parts, &mut xlo, s, (j, stop), grid.t0, dt)
+                            let parts = (&self.p, &self.g, row, d[0]);
+                            Self::store_run(
+                                parts,
+                                &mut st,
+                                &mut xlo,
+                                s,
+                                (j, plain_end),
+                                grid.t0,
+                                dt,
+                            )
                         })
                     }
                     _ => None,
@@ -536,6 +540,10 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                     sink.stored(count);
                     j += count;
                 }
+                // steps j.. up to the step before the next fold
+                let stop =
+                    plain_end.min(j.saturating_add((st.next_fold - st.steps).saturating_sub(1)));
+                let start = j;
                 let mut out = Outputs {
                     c: &self.c,
                     du: &du,
@@ -582,16 +590,20 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         false
     }
 
-    /// The plain steps `j..stop` of [`held_each`](Self::held_each) of a model with one
-    /// output, written straight into a response's storage: its rows sliced once for the
-    /// stretch, so the loop holds their addresses in registers and tests no bounds (through
-    /// the sink, a response reloads its fields after every sample's stores, which might
-    /// alias them). The same numbers as [`Outputs::emit`]. `None` when the storage is not
-    /// at sample `j + 1` or has not the room (the caller then records through the sink).
+    /// The steps `j..stop` of [`held_each`](Self::held_each) of a model with one output,
+    /// written straight into a response's storage: its rows sliced once for the whole run of
+    /// steps, so the loop holds their addresses in registers and tests no bounds (through the
+    /// sink, a response reloads its fields after every sample's stores, which might alias
+    /// them). Between two folds a step is the kernel and the sample; the step of a fold is
+    /// the general loop's (kernel, [`after_step_local`], sample). The same numbers as
+    /// [`Outputs::emit`] after the same steps. `None` when the storage is not at sample
+    /// `j + 1` or has not the room (the caller then records through the sink). `st` must not
+    /// be resting (its steps then count to its next fold).
     #[allow(clippy::type_complexity)]
     #[inline(always)]
-    fn store_stretch(
-        (p, gq, xhi, row, d): (&[Cols<N, L>; N], &Cols<N, L>, &Cols<N, L>, &Cols<N, L>, f64),
+    fn store_run(
+        (p, g, row, d): (&[Cols<N, L>; N], &Cols<N, L>, &Cols<N, L>, f64),
+        st: &mut State<N, L>,
         xlo: &mut Cols<N, L>,
         s: Storage<'_>,
         (j, stop): (usize, usize),
@@ -603,14 +615,33 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         let len = stretch.t.len();
         // local copies: the stores below might alias what the references point to, and the
         // state would go through memory every step
-        let (mut lo, hi, gq, row) = (*xlo, *xhi, *gq, *row);
-        for k in 0..len {
-            lo = kernel(p, &lo, &gq);
-            let x = lane_state(&hi, &lo, 0);
+        let (mut lo, row) = (*xlo, *row);
+        let mut k = 0;
+        while k < len {
+            // the plain steps before the next fold
+            let plain = (st.next_fold - st.steps).saturating_sub(1).min(len - k);
+            let (hi, gq) = (st.xhi, st.gq);
+            for i in k..k + plain {
+                lo = kernel(p, &lo, &gq);
+                let x = lane_state(&hi, &lo, 0);
+                let t = t0 + index_f64(first + i) * dt;
+                stretch.put(i, t, x, [row_times(&row, &x, 0) + d]);
+            }
+            st.steps += plain;
+            k += plain;
+            if k == len {
+                break;
+            }
+            // the step of the fold
+            lo = kernel(p, &lo, &st.gq);
+            after_step_local(p, g, st, &mut lo);
+            let x = lane_state(&st.xhi, &lo, 0);
             let t = t0 + index_f64(first + k) * dt;
             stretch.put(k, t, x, [row_times(&row, &x, 0) + d]);
+            k += 1;
         }
         *xlo = lo;
+        st.xlo = lo;
         Some(len)
     }
 

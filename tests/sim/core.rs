@@ -119,6 +119,43 @@ fn in_place_twin_is_bit_identical() {
     }
 }
 
+/// The samples a stream of `ss` under `u` is handed, as bits: `(t, x, y)` each.
+fn streamed_bits(
+    sim: &Rk4,
+    ss: &StateSpace,
+    u: &dyn dynsys::sim::Input,
+    x0: &[f64],
+    t_end: f64,
+) -> Vec<(u64, Vec<u64>, Vec<u64>)> {
+    let mut seen = Vec::new();
+    sim.run(
+        ss,
+        u,
+        x0,
+        t_end,
+        Record::all().stream(|t, x, y| {
+            let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect();
+            seen.push((t.to_bits(), bits(x), bits(y)));
+        }),
+    )
+    .unwrap();
+    seen
+}
+
+/// Asserts that the response `r` holds the samples `seen`, bit for bit.
+fn assert_same_samples(r: &Response, seen: &[(u64, Vec<u64>, Vec<u64>)], what: &str) {
+    assert_eq!(seen.len(), r.n_samples(), "{what}");
+    for (k, (t, x, y)) in seen.iter().enumerate() {
+        assert_eq!(*t, r.times()[k].to_bits(), "{what}, sample {k}: time");
+        for (i, xi) in x.iter().enumerate() {
+            assert_eq!(*xi, r.state(i)[k].to_bits(), "{what}, sample {k}: x{i}");
+        }
+        for (i, yi) in y.iter().enumerate() {
+            assert_eq!(*yi, r.output(i)[k].to_bits(), "{what}, sample {k}: y{i}");
+        }
+    }
+}
+
 /// A smooth (not held) input recorded every step: the samples of a response (written
 /// straight into its storage for 1–4 states and one output) are those a stream is handed, bit
 /// for bit — times, states and outputs — over many folds of the state (64 steps each) and the
@@ -138,36 +175,46 @@ fn smooth_inputs_stored_equal_streamed_bit_for_bit() {
         // t_end not a whole number of steps: the last step is shorter
         let t_end = 0.9005;
         let r = sim.run(&ss, &u, &x0, t_end, Record::all()).unwrap();
-        let mut seen: Vec<(u64, Vec<u64>, Vec<u64>)> = Vec::new();
-        sim.run(
-            &ss,
-            &u,
-            &x0,
-            t_end,
-            Record::all().stream(|t, x, y| {
-                let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect();
-                seen.push((t.to_bits(), bits(x), bits(y)));
-            }),
-        )
-        .unwrap();
-        assert_eq!(seen.len(), r.n_samples(), "size {n}/{p}");
+        let seen = streamed_bits(&sim, &ss, &u, &x0, t_end);
         assert!(r.n_samples() > 5 * 64);
-        for (k, (t, x, y)) in seen.iter().enumerate() {
-            assert_eq!(*t, r.times()[k].to_bits(), "size {n}/{p}, sample {k}: time");
-            for (i, xi) in x.iter().enumerate() {
-                assert_eq!(
-                    *xi,
-                    r.state(i)[k].to_bits(),
-                    "size {n}/{p}, sample {k}: x{i}"
-                );
-            }
-            for (i, yi) in y.iter().enumerate() {
-                assert_eq!(
-                    *yi,
-                    r.output(i)[k].to_bits(),
-                    "size {n}/{p}, sample {k}: y{i}"
-                );
-            }
+        assert_same_samples(&r, &seen, &format!("size {n}/{p}"));
+    }
+}
+
+/// Held inputs recorded every step (a response's storage written straight through the folds
+/// of the state for 1–4 states and one output; a stream checked step by step): the same
+/// samples, bit for bit, over thousands of steps — many folds (64 steps each) and several
+/// blocks of the driver's finiteness check — from a nonzero state, and from rest under a
+/// step that comes later (the fold count starts when the state leaves rest), with a short
+/// last step. A reused response (sized by a longer run first) gives them too.
+#[test]
+fn held_inputs_stored_equal_streamed_bit_for_bit() {
+    let mut rng = Rng::new(29);
+    let sim = Rk4::new(1e-3).unwrap();
+    let mut reused = Response::default();
+    for &(n, p) in &[(1, 1), (2, 1), (3, 1), (4, 1), (5, 1), (3, 2)] {
+        let ss = random_stable(&mut rng, n, 1, p, 0.3);
+        let x0: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+        let rest = vec![0.0; n];
+        let t_end = 3.2005;
+        let late = StepInput {
+            amplitude: 0.7,
+            start: 0.0373,
+        };
+        for (u, x0, what) in [
+            (StepInput::unit(), &x0, "unit step"),
+            (late, &rest, "late step from rest"),
+        ] {
+            let what = format!("size {n}/{p}, {what}");
+            let r = sim.run(&ss, &u, x0, t_end, Record::all()).unwrap();
+            assert!(r.n_samples() > 3 * 1024, "{what}");
+            let seen = streamed_bits(&sim, &ss, &u, x0, t_end);
+            assert_same_samples(&r, &seen, &what);
+            sim.run(&ss, &u, x0, 2.0 * t_end, Record::all().reuse(&mut reused))
+                .unwrap();
+            sim.run(&ss, &u, x0, t_end, Record::all().reuse(&mut reused))
+                .unwrap();
+            assert_same_samples(&reused, &seen, &format!("{what}, reused"));
         }
     }
 }
