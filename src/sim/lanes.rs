@@ -465,9 +465,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         while j < end {
             if !st.any_resting {
                 let next_event = rec.as_ref().map_or(end, |(s, _)| s.next.min(end));
-                let free = next_event
-                    .saturating_sub(j + 1)
-                    .min((st.next_fold - st.steps).saturating_sub(1));
+                let free = next_event.saturating_sub(j + 1).min(st.plain_steps());
                 for _ in 0..free {
                     xlo = kernel(&self.p, &xlo, &st.gq);
                 }
@@ -541,8 +539,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                     j += count;
                 }
                 // steps j.. up to the step before the next fold
-                let stop =
-                    plain_end.min(j.saturating_add((st.next_fold - st.steps).saturating_sub(1)));
+                let stop = plain_end.min(j.saturating_add(st.plain_steps()));
                 let start = j;
                 let mut out = Outputs {
                     c: &self.c,
@@ -619,7 +616,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         let mut k = 0;
         while k < len {
             // the plain steps before the next fold
-            let plain = (st.next_fold - st.steps).saturating_sub(1).min(len - k);
+            let plain = st.plain_steps().min(len - k);
             let (hi, gq) = (st.xhi, st.gq);
             for i in k..k + plain {
                 lo = kernel(p, &lo, &gq);

@@ -57,6 +57,16 @@ pub(super) struct State<const N: usize, const L: usize> {
     pub(super) any_resting: bool,
 }
 
+impl<const N: usize, const L: usize> State<N, L> {
+    /// The steps before the next fold that need nothing but the kernel: the steps up to the
+    /// one whose end is the next fold (which the general loop does), none when that is the
+    /// next step. (Meaningful for a group that is not resting, whose folds are counted.)
+    #[inline(always)]
+    pub(super) fn plain_steps(&self) -> usize {
+        self.next_fold.saturating_sub(self.steps).saturating_sub(1)
+    }
+}
+
 /// `N` rows of `L` lanes: a column of a matrix, or a vector, across the lanes.
 pub(super) type Cols<const N: usize, const L: usize> = [[f64; L]; N];
 
