@@ -41,6 +41,51 @@ fn race(reps: usize, work: usize, mut f: impl FnMut(), mut g: impl FnMut()) -> (
     (median(a), median(b))
 }
 
+/// The most f64 multiply–add pairs this core does per ns: 7 independent chains of
+/// multiplications and 7 of additions, a vector register each, the widest the build
+/// targets (SSE2, AVX or AVX-512). Steps of independent rows or lanes can go no faster than
+/// their multiplications and additions at this rate, however they are laid out.
+#[cfg(target_arch = "x86_64")]
+fn mul_add_peak() -> f64 {
+    use std::arch::x86_64::*;
+    // (a multiplication by 1 and an addition of 0 keep every value 1 and 0: no overflow, no
+    // subnormals; the factors come through black_box, so nothing is folded)
+    let (one, zero) = (black_box(1.0f64), black_box(0.0f64));
+    let trips = 2_000_000usize;
+    macro_rules! chains {
+        ($v:ty, $w:expr, $set:ident, $mul:ident, $add:ident) => {{
+            // SAFETY: the intrinsics of the widest vector set this build enables at compile
+            // time (`cfg(target_feature)`), so the instructions exist on every CPU the build
+            // runs on; they take and return registers only (no pointers).
+            unsafe {
+                let (a, b) = ($set(one), $set(zero));
+                let mut m: [$v; 7] = [a; 7];
+                let mut s: [$v; 7] = [b; 7];
+                let t = Instant::now();
+                for _ in 0..black_box(trips) {
+                    for k in 0..7 {
+                        m[k] = $mul(m[k], a);
+                        s[k] = $add(s[k], b);
+                    }
+                }
+                let ns = t.elapsed().as_nanos() as f64;
+                black_box((m, s));
+                (7 * $w * trips) as f64 / ns
+            }
+        }};
+    }
+    let once = || {
+        #[cfg(target_feature = "avx512f")]
+        let rate = chains!(__m512d, 8, _mm512_set1_pd, _mm512_mul_pd, _mm512_add_pd);
+        #[cfg(all(target_feature = "avx", not(target_feature = "avx512f")))]
+        let rate = chains!(__m256d, 4, _mm256_set1_pd, _mm256_mul_pd, _mm256_add_pd);
+        #[cfg(not(target_feature = "avx"))]
+        let rate = chains!(__m128d, 2, _mm_set1_pd, _mm_mul_pd, _mm_add_pd);
+        rate
+    };
+    (0..5).map(|_| once()).fold(0.0, f64::max)
+}
+
 /// What a row is held to.
 #[derive(Clone, Copy)]
 enum Goal {
@@ -464,6 +509,16 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
             lanes,
             singles,
             Goal::Faster(2.0),
+        );
+        // what any layout of lanes could gain: a step of 16 states is 256 multiplications
+        // and 272 additions (split.rs's kernel: 16 rows of 16 products, 12 additions in the
+        // four partial sums, 5 more with the leaf), a variant's whatever the lanes
+        #[cfg(target_arch = "x86_64")]
+        row(
+            "16 states, single run vs this core's mul/add peak",
+            singles,
+            272.0 / mul_add_peak(),
+            Goal::Info,
         );
     }
     {
