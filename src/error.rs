@@ -236,11 +236,20 @@ pub enum Error {
 /// and `1e7` (and for 0), scientific notation outside (`1e-300`, not 300 digits; `1.8e19`, not
 /// `18446744073709552000`); `NaN`, `inf`, `-inf` as such.
 pub(crate) fn num(x: f64) -> String {
-    let a = x.abs();
-    if x == 0.0 || !x.is_finite() || (1e-3..1e7).contains(&a) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
+    Num(x).to_string()
+}
+
+/// [`num`] formatted when displayed (in `format_args!` of a message made only on failure).
+pub(crate) struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-3..1e7).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
     }
 }
 
@@ -494,7 +503,10 @@ pub(crate) fn check_length(what: &str, found: usize, expected: usize) -> Result<
 /// # Errors
 /// [`Error::TooLarge`] naming `what`, the size and the limit.
 #[allow(dead_code)] // used by the size limits of the following commits
-pub(crate) fn check_limit(what: &str, requested: f64, limit: f64) -> Result<()> {
+pub(crate) fn check_limit(what: impl std::fmt::Display, requested: f64, limit: f64) -> Result<()> {
+    // `what` is formatted only for the error (callers pass `format_args!` and `Num`, so a
+    // run within its limits formats nothing: a 3-state run's set-up took 19.4k
+    // instructions with the text made up front, 14.8k without, callgrind)
     if requested <= limit {
         Ok(())
     } else {

@@ -43,7 +43,7 @@ pub const MAX_SERIES_ORDER: usize = 10_000;
 ///
 /// # Errors
 /// [`Error::TooLarge`] naming `what`.
-pub(crate) fn check_storage(what: &str, count: f64) -> Result<()> {
+pub(crate) fn check_storage(what: impl std::fmt::Display, count: f64) -> Result<()> {
     check_limit(what, count, MAX_STORED_VALUES as f64)
 }
 

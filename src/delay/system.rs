@@ -201,7 +201,7 @@ impl DelayedSystem {
         check_non_negative("delay Td", td)?;
         let k = channels;
         crate::limits::check_storage(
-            &format!("entries of the core of a pure delay on {k} channels ((2k)²)"),
+            format_args!("entries of the core of a pure delay on {k} channels ((2k)²)"),
             4.0 * k as f64 * k as f64,
         )?;
         let mut d = DMatrix::zeros(2 * k, 2 * k);

@@ -404,7 +404,7 @@ pub fn linearize_trajectory<D: Dynamics + ?Sized, I: Input + ?Sized>(
         model.n_outputs() as f64,
     );
     crate::limits::check_storage(
-        &format!(
+        format_args!(
             "matrices of the trajectory linearisation ({} samples)",
             grid.n_steps + 1
         ),

@@ -251,7 +251,7 @@ pub(crate) fn run<I: Input + ?Sized, S: Sink>(
     // step, the delay channels' values at nodes, ends and mid-steps
     let (n, nodes) = (core.n_states(), inner.n_steps as f64 + 1.0);
     crate::limits::check_storage(
-        &format!(
+        format_args!(
             "history of the delayed run ({} inner steps of {n} states and {q} delays)",
             inner.n_steps
         ),

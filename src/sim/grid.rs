@@ -122,11 +122,11 @@ impl Grid {
         // a span shorter than the step is one step, not none
         let steps = if span > 0.0 { steps.max(1.0) } else { 0.0 };
         crate::error::check_limit(
-            &format!(
+            format_args!(
                 "steps of the run from t = {} to t_end = {} with h = {}",
-                crate::error::num(t0),
-                crate::error::num(t_end),
-                crate::error::num(h)
+                crate::error::Num(t0),
+                crate::error::Num(t_end),
+                crate::error::Num(h)
             ),
             steps,
             MAX_STEPS as f64,

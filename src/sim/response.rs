@@ -324,7 +324,9 @@ impl Response {
         (self.n_states, self.n_outputs, self.n_samples) = (n, p, 0);
         self.step_of = None;
         crate::limits::check_storage(
-            &format!("values the run would store ({ns} samples of t, {n} states and {p} outputs)"),
+            format_args!(
+                "values the run would store ({ns} samples of t, {n} states and {p} outputs)"
+            ),
             ns as f64 * (1 + n + p) as f64,
         )?;
         size_for_run("times", &mut self.t, ns)?;
