@@ -198,6 +198,31 @@ fn single_runs(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>
             b,
             Goal::Ratio(1.2),
         );
+        if steps == 100_000 {
+            // the same run against a loop doing dynsys's work, split state included
+            let (a, b) = race(
+                r,
+                steps,
+                || {
+                    sim.run(
+                        &motor,
+                        &step,
+                        &[0.0; 3],
+                        t_end,
+                        Record::all().reuse(&mut resp),
+                    )
+                    .expect("run");
+                    black_box(&resp);
+                },
+                || hand.run_split(),
+            );
+            row(
+                "  the same vs a loop of the split state X + x~ (same work)",
+                a,
+                b,
+                Goal::Info,
+            );
+        }
         let (a, b) = race(
             r,
             steps,

@@ -130,6 +130,8 @@ pub enum Store {
 pub struct StackHand<const N: usize> {
     /// M by columns
     m: [[f64; N]; N],
+    /// P = M − I by columns (computed directly, as dynsys has it)
+    p: [[f64; N]; N],
     n0: [f64; N],
     n1: [f64; N],
     n2: [f64; N],
@@ -179,6 +181,7 @@ impl<const N: usize> StackHand<N> {
         let p = LtiPropagator::new(model, dt).unwrap();
         StackHand {
             m: std::array::from_fn(|j| std::array::from_fn(|i| p.m()[(i, j)])),
+            p: std::array::from_fn(|j| std::array::from_fn(|i| p.m_minus_identity()[(i, j)])),
             n0: std::array::from_fn(|i| p.n0()[(i, 0)]),
             n1: std::array::from_fn(|i| p.n1()[(i, 0)]),
             n2: std::array::from_fn(|i| p.n2()[(i, 0)]),
@@ -200,6 +203,9 @@ impl<const N: usize> StackHand<N> {
         assert!(N <= 16 && sampled.n_states() == N);
         StackHand {
             m: std::array::from_fn(|j| std::array::from_fn(|i| sampled.a()[(i, j)])),
+            p: std::array::from_fn(|j| {
+                std::array::from_fn(|i| sampled.a()[(i, j)] - if i == j { 1.0 } else { 0.0 })
+            }),
             n0: std::array::from_fn(|i| sampled.b()[(i, 0)]),
             n1: [0.0; N],
             n2: [0.0; N],
@@ -237,6 +243,80 @@ impl<const N: usize> StackHand<N> {
     pub fn run_step(&mut self, store: Store, mut f: impl FnMut(f64, &[f64], f64)) {
         let g: [f64; N] = std::array::from_fn(|i| self.n0[i] + self.n1[i] + self.n2[i]);
         self.run(store, &mut f, |_, x, m| map(m, x, &g));
+    }
+
+    /// [`run_step`](Self::run_step) into reused storage, every step, with the state as
+    /// dynsys keeps it (`sim/split.rs`): `x = X + x̃`, the small part stepped by
+    /// `x̃⁺ = P x̃ + ((g + P X) + x̃)` (`P = M − I`), `X` absorbing it exactly (two-sum) every
+    /// 64 steps. The same work as dynsys's run, not the tightest loop: the gap between the
+    /// two is the price of the split state (no drift by rounding over long runs).
+    #[allow(dead_code)] // bench_report only
+    pub fn run_split(&mut self) {
+        let (steps, ns) = (self.steps, self.steps + 1);
+        let g: [f64; N] = std::array::from_fn(|i| self.n0[i] + self.n1[i] + self.n2[i]);
+        self.tb.resize(ns, 0.0);
+        self.xb.resize(N * ns, 0.0);
+        self.yb.resize(ns, 0.0);
+        let (p, c, dt, t_end) = (self.p, self.c, self.dt, self.t_end);
+        let (tb, yb) = (&mut self.tb[..], &mut self.yb[..]);
+        let mut rows = self.xb.chunks_exact_mut(ns);
+        let xb: [&mut [f64]; N] = std::array::from_fn(|_| rows.next().unwrap());
+        let (mut hi, mut lo) = ([0.0; N], [0.0; N]);
+        tb[0] = 0.0;
+        yb[0] = 0.0;
+        // the kernel row by row, the tree of `map` (partial sums of every fourth column)
+        let k4 = N.min(4);
+        let kernel = |lo: &[f64; N], gq: &[f64; N]| -> [f64; N] {
+            std::array::from_fn(|i| {
+                let a = |c: usize| {
+                    let mut s = p[c][i] * lo[c];
+                    let mut j = c + k4;
+                    while j < N {
+                        s += p[j][i] * lo[j];
+                        j += k4;
+                    }
+                    s
+                };
+                let leaf = gq[i] + lo[i];
+                match k4 {
+                    1 => a(0) + leaf,
+                    2 => (a(0) + leaf) + a(1),
+                    3 => (a(0) + a(2)) + (a(1) + leaf),
+                    _ => ((a(0) + a(3)) + a(2)) + (a(1) + leaf),
+                }
+            })
+        };
+        let mut k = 0;
+        while k < steps {
+            for i in 0..N {
+                let s = hi[i] + lo[i];
+                let bb = s - hi[i];
+                (hi[i], lo[i]) = (s, (hi[i] - (s - bb)) + (lo[i] - bb));
+            }
+            let gq: [f64; N] = std::array::from_fn(|i| {
+                let mut q = p[0][i] * hi[0];
+                for j in 1..N {
+                    q += p[j][i] * hi[j];
+                }
+                g[i] + q
+            });
+            let stop = (k + 64).min(steps);
+            while k < stop {
+                lo = kernel(&lo, &gq);
+                k += 1;
+                let x: [f64; N] = std::array::from_fn(|i| hi[i] + lo[i]);
+                tb[k] = if k == steps { t_end } else { k as f64 * dt };
+                for i in 0..N {
+                    xb[i][k] = x[i];
+                }
+                let mut y = c[0] * x[0];
+                for i in 1..N {
+                    y += c[i] * x[i];
+                }
+                yb[k] = y;
+            }
+        }
+        black_box((tb, xb, yb));
     }
 
     /// From rest under the smooth input `u` (three input terms, two evaluations a step).
