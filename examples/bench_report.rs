@@ -478,10 +478,14 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
             reps,
             work,
             || summary(&pool1, steps),
+            // on the pool's thread too: both sides of a 1-thread row on one thread (the two
+            // cores of a shared machine are not always equally fast)
             || {
-                for _ in 0..variants {
-                    hand.run_step(Store::Streamed, |_, _, y| acc += y);
-                }
+                pool1.install(|| {
+                    for _ in 0..variants {
+                        hand.run_step(Store::Streamed, |_, _, y| acc += y);
+                    }
+                })
             },
         );
         black_box(acc);
@@ -520,13 +524,15 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
                 });
             },
             || {
-                for m in &models16 {
-                    black_box(
-                        sim16
-                            .run(m, &u, &[0.0; 16], t16, Record::every(steps16))
-                            .expect("run"),
-                    );
-                }
+                pool1.install(|| {
+                    for m in &models16 {
+                        black_box(
+                            sim16
+                                .run(m, &u, &[0.0; 16], t16, Record::every(steps16))
+                                .expect("run"),
+                        );
+                    }
+                })
             },
         );
         row(
@@ -542,7 +548,7 @@ fn batch(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
         row(
             "16 states, single run vs this core's mul/add peak",
             singles,
-            272.0 / mul_add_peak(),
+            272.0 / pool1.install(mul_add_peak),
             Goal::Info,
         );
     }
