@@ -44,6 +44,12 @@ fn dc_motor(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("hand_reuse", steps), &steps, |b, _| {
             b.iter(|| hand.run_step(Store::Reused(1), |_, _, _| {}))
         });
+        // the same work as run_reuse, split state X + x~ included (bench_report's Info row)
+        g.bench_with_input(
+            BenchmarkId::new("hand_split_reuse", steps),
+            &steps,
+            |b, _| b.iter(|| hand.run_split()),
+        );
         g.bench_with_input(
             BenchmarkId::new("step_allocating", steps),
             &steps,

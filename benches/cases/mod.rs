@@ -250,7 +250,7 @@ impl<const N: usize> StackHand<N> {
     /// `x̃⁺ = P x̃ + ((g + P X) + x̃)` (`P = M − I`), `X` absorbing it exactly (two-sum) every
     /// 64 steps. The same work as dynsys's run, not the tightest loop: the gap between the
     /// two is the price of the split state (no drift by rounding over long runs).
-    #[allow(dead_code)] // bench_report only
+    #[allow(dead_code)] // bench_report and the sim bench only
     pub fn run_split(&mut self) {
         let (steps, ns) = (self.steps, self.steps + 1);
         let g: [f64; N] = std::array::from_fn(|i| self.n0[i] + self.n1[i] + self.n2[i]);
