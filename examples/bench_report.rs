@@ -45,7 +45,7 @@ fn race(reps: usize, work: usize, mut f: impl FnMut(), mut g: impl FnMut()) -> (
 /// multiplications and 7 of additions, a vector register each, the widest the build
 /// targets (SSE2, AVX or AVX-512). Steps of independent rows or lanes can go no faster than
 /// their multiplications and additions at this rate, however they are laid out.
-#[cfg(target_arch = "x86_64")]
+#[cfg(all(target_arch = "x86_64", feature = "rayon"))] // (the lane rows' bound)
 fn mul_add_peak() -> f64 {
     use std::arch::x86_64::*;
     // (a multiplication by 1 and an addition of 0 keep every value 1 and 0: no overflow, no
@@ -88,6 +88,7 @@ fn mul_add_peak() -> f64 {
 
 /// What a row is held to.
 #[derive(Clone, Copy)]
+#[cfg_attr(not(feature = "rayon"), allow(dead_code))] // (speed-ups and ns: the lane rows')
 enum Goal {
     /// dynsys / limit at most this
     Ratio(f64),
