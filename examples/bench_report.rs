@@ -177,22 +177,21 @@ fn single_runs(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>
         let mut hand = StackHand::<3>::new(&motor, h, steps);
         let mut resp = Response::default();
         let step = StepInput::unit();
-        let (a, b) = race(
-            r,
-            steps,
-            || {
-                sim.run(
-                    &motor,
-                    &step,
-                    &[0.0; 3],
-                    t_end,
-                    Record::all().reuse(&mut resp),
-                )
-                .expect("run");
-                black_box(&resp);
-            },
-            || hand.run_step(Store::Reused(1), |_, _, _| {}),
-        );
+        // dynsys's run into reused storage (against two limits at 10⁵ steps)
+        let mut reused = || {
+            sim.run(
+                &motor,
+                &step,
+                &[0.0; 3],
+                t_end,
+                Record::all().reuse(&mut resp),
+            )
+            .expect("run");
+            black_box(&resp);
+        };
+        let (a, b) = race(r, steps, &mut reused, || {
+            hand.run_step(Store::Reused(1), |_, _, _| {})
+        });
         row(
             &format!("{steps} steps, reused Response"),
             a,
@@ -201,22 +200,7 @@ fn single_runs(fast: bool, reps: usize) -> Result<(), Box<dyn std::error::Error>
         );
         if steps == 100_000 {
             // the same run against a loop doing dynsys's work, split state included
-            let (a, b) = race(
-                r,
-                steps,
-                || {
-                    sim.run(
-                        &motor,
-                        &step,
-                        &[0.0; 3],
-                        t_end,
-                        Record::all().reuse(&mut resp),
-                    )
-                    .expect("run");
-                    black_box(&resp);
-                },
-                || hand.run_split(),
-            );
+            let (a, b) = race(r, steps, &mut reused, || hand.run_split());
             row(
                 "  the same vs a loop of the split state X + x~ (same work)",
                 a,

@@ -502,7 +502,6 @@ pub(crate) fn check_length(what: &str, found: usize, expected: usize) -> Result<
 ///
 /// # Errors
 /// [`Error::TooLarge`] naming `what`, the size and the limit.
-#[allow(dead_code)] // used by the size limits of the following commits
 pub(crate) fn check_limit(what: impl std::fmt::Display, requested: f64, limit: f64) -> Result<()> {
     // `what` is formatted only for the error (callers pass `format_args!` and `Num`, so a
     // run within its limits formats nothing: a 3-state run's set-up took 19.4k
