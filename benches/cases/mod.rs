@@ -165,7 +165,7 @@ fn map<const N: usize>(m: &[[f64; N]; N], x: &[f64; N], g: &[f64; N]) -> [f64; N
         match k {
             1 => a(0) + g[i],
             2 => (a(0) + g[i]) + a(1),
-            3 => (a(0) + a(2)) + (a(1) + g[i]),
+            3 => (a(0) + a(1)) + (a(2) + g[i]),
             _ => ((a(0) + a(3)) + a(2)) + (a(1) + g[i]),
         }
     })
@@ -281,7 +281,7 @@ impl<const N: usize> StackHand<N> {
                 match k4 {
                     1 => a(0) + leaf,
                     2 => (a(0) + leaf) + a(1),
-                    3 => (a(0) + a(2)) + (a(1) + leaf),
+                    3 => (a(0) + a(1)) + (a(2) + leaf),
                     _ => ((a(0) + a(3)) + a(2)) + (a(1) + leaf),
                 }
             })

@@ -86,6 +86,14 @@ pub(super) fn scale<const N: usize, const L: usize>(col: &Cols<N, L>, x: &[f64; 
 /// `j ≡ c (mod 4)` (each in increasing `j`), then pairs with the leaf `gq + x̃` (module docs).
 /// Whole columns at a time, so the same operations vectorise over the rows of one lane and
 /// over the lanes of a group.
+///
+/// Three states pair `(p0 + p1) + (p2 + leaf)`: a single run's vectoriser then pairs rows 0
+/// and 1 and sums row 2 with scalar additions, 10 cycles of dependent operations a step.
+/// The earlier pairing `(p0 + p2) + (p1 + leaf)` made it sum row 2 in a vector
+/// with a horizontal addition, 11 cycles, and ran the dc motor's reused-storage loop about
+/// 10 % slower (5.5–5.6 against 4.8–5.1 ns a step, default target, the same 60.1
+/// instructions a step). Lane groups vectorise over the lanes, where any pairing costs the
+/// same.
 #[inline(always)]
 pub(super) fn kernel<const N: usize, const L: usize>(
     p: &[Cols<N, L>; N],
@@ -98,7 +106,7 @@ pub(super) fn kernel<const N: usize, const L: usize>(
     match k {
         1 => add(&part(0), &leaf),
         2 => add(&add(&part(0), &leaf), &part(1)),
-        3 => add(&add(&part(0), &part(2)), &add(&part(1), &leaf)),
+        3 => add(&add(&part(0), &part(1)), &add(&part(2), &leaf)),
         _ => add(
             &add(&add(&part(0), &part(3)), &part(2)),
             &add(&part(1), &leaf),
