@@ -150,7 +150,9 @@ impl<F: FnMut(f64, &[f64], &[f64])> Sink for Observer<F> {
     }
     #[inline(always)]
     fn record(&mut self, t: f64, x: &[f64], y: &[f64]) {
-        if self.bad.is_none() && plumbing::maybe_not_finite(y) {
+        // (the arithmetic test first: `bad` sits in memory, which the closure's stores might
+        // change, and testing it first reloads it every sample)
+        if plumbing::maybe_not_finite(y) && self.bad.is_none() {
             self.bad = plumbing::first_not_finite(t, y);
         }
         (self.f)(t, x, y)
