@@ -31,6 +31,10 @@ use crate::error::Result;
 /// (73.7 instead of 98.7 instructions a step, callgrind).
 const MAX_STORE_N: usize = 4;
 
+/// Largest model whose matrix `P` a stepping loop that hands its samples to a sink copies
+/// into a local first (`Lanes::held_each`; measured there).
+const MAX_COPY_N: usize = 8;
+
 /// Largest number of states run by the fixed-size stepper.
 pub(crate) const MAX_FIXED_N: usize = 16;
 
@@ -541,6 +545,24 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                 // steps j.. up to the step before the next fold
                 let stop = plain_end.min(j.saturating_add(st.plain_steps()));
                 let start = j;
+                // local copies of what a step reads: the sink (a stream's closure) stores
+                // through pointers the compiler cannot tell apart from the stepper's fields,
+                // which it would then reload after every sample. `P` is copied for up to
+                // `MAX_COPY_N` states only (callgrind, reused response, instructions a step:
+                // 3 states streamed 73.3 → 66.4, 8 states 247.6 → 228.2; at 16 the copy, 2 KiB
+                // a stretch, cost 691.3 → 704.2)
+                let p_copy;
+                let p = if N <= MAX_COPY_N {
+                    p_copy = self.p;
+                    &p_copy
+                } else {
+                    &self.p
+                };
+                let (hi, gq, t0) = (st.xhi, st.gq, grid.t0);
+                let one = match (&self.c[..], &du[..]) {
+                    ([row], [d]) if L == 1 => Some((*row, d[0])),
+                    _ => None,
+                };
                 let mut out = Outputs {
                     c: &self.c,
                     du: &du,
@@ -548,13 +570,21 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                     live: &self.live,
                 };
                 while j < stop {
-                    let next = kernel(&self.p, &xlo, &st.gq);
-                    if strict && any_bad(out.live, &st.xhi, &next) {
+                    let next = kernel(p, &xlo, &gq);
+                    if strict && any_bad(out.live, &hi, &next) {
                         break; // the general step below redoes it, with the failure handling
                     }
                     xlo = next;
                     j += 1;
-                    out.emit(&st.xhi, &xlo, sink, grid.t0 + index_f64(j) * dt);
+                    let t = t0 + index_f64(j) * dt;
+                    match &one {
+                        // one lane, one output: `Outputs::emit`'s sample, from the copies
+                        Some((row, d)) => {
+                            let x = lane_state(&hi, &xlo, 0);
+                            sink.record_lane(0, t, &x, &[row_times(row, &x, 0) + *d]);
+                        }
+                        None => out.emit(&hi, &xlo, sink, t),
+                    }
                 }
                 st.steps += j - start;
             }
