@@ -17,7 +17,9 @@ use nalgebra::DMatrix;
 use super::driver::{Schedule, Stepper, fail_now, times};
 use super::grid::{Grid, index_f64};
 use super::input::Input;
+use super::outputs::{Outputs, lane_state, row_times};
 use super::plumbing::{Sink, Storage};
+use super::sampler::Sampler;
 use super::split::{
     Cols, FOLD_EVERY, State, add, after_step, after_step_local, any_bad, fold, kernel, scale,
 };
@@ -37,65 +39,6 @@ const MAX_COPY_N: usize = 8;
 
 /// Largest number of states run by the fixed-size stepper.
 pub(crate) const MAX_FIXED_N: usize = 16;
-
-/// Where a lane's input samples come from: the input the driver hands the stepper (a single
-/// run), or the lane's own input (a lane group).
-pub(crate) trait Sampler {
-    /// Writes lane `lane`'s `u(t)` into `u`; `input` is the driver's.
-    fn eval<I: Input + ?Sized>(&self, lane: usize, input: &I, t: f64, u: &mut [f64]);
-}
-
-/// Samples the driver's input (a single run, one lane).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Driven;
-
-impl Sampler for Driven {
-    #[inline(always)]
-    fn eval<I: Input + ?Sized>(&self, _lane: usize, input: &I, t: f64, u: &mut [f64]) {
-        input.eval(t, u);
-    }
-}
-
-/// The inputs of the lanes of a group (the same signal for all, or one each). As an
-/// [`Input`] it is what the driver plans held segments with: constant while every lane's is.
-pub(crate) struct PerLane<'a, J: ?Sized, const L: usize> {
-    /// lane `l`'s input
-    pub inputs: [&'a J; L],
-    /// whether all lanes share one input
-    pub shared: bool,
-}
-
-impl<J: ?Sized, const L: usize> Clone for PerLane<'_, J, L> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-impl<J: ?Sized, const L: usize> Copy for PerLane<'_, J, L> {}
-
-impl<J: Input + ?Sized, const L: usize> Sampler for PerLane<'_, J, L> {
-    #[inline(always)]
-    fn eval<I: Input + ?Sized>(&self, lane: usize, _input: &I, t: f64, u: &mut [f64]) {
-        self.inputs[lane].eval(t, u);
-    }
-}
-
-impl<J: Input + ?Sized, const L: usize> Input for PerLane<'_, J, L> {
-    fn n_inputs(&self) -> usize {
-        self.inputs[0].n_inputs()
-    }
-    fn eval(&self, t: f64, u: &mut [f64]) {
-        self.inputs[0].eval(t, u);
-    }
-    fn constant_until(&self, t: f64) -> f64 {
-        if self.shared {
-            return self.inputs[0].constant_until(t);
-        }
-        self.inputs
-            .iter()
-            .map(|i| i.constant_until(t))
-            .fold(f64::INFINITY, f64::min)
-    }
-}
 
 /// The matrices of one lane: `M − I`, `N0`, `N1`, `N2` of its propagator, `C`, `D` of its
 /// model, and its initial state.
@@ -271,12 +214,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
     /// Hands the live lanes' samples of `st` (with `D u` in `du`) to `sink`.
     #[inline(always)]
     fn record_from<K: Sink>(&mut self, st: &State<N, L>, du: &[[f64; L]], sink: &mut K, t: f64) {
-        let mut out = Outputs {
-            c: &self.c,
-            du,
-            y_out: &mut self.y_out,
-            live: &self.live,
-        };
+        let mut out = Outputs::new(&self.c, du, &mut self.y_out, &self.live);
         out.emit(&st.xhi, &st.xlo, sink, t);
     }
 
@@ -545,9 +483,10 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                 // steps j.. up to the step before the next fold
                 let stop = plain_end.min(j.saturating_add(st.plain_steps()));
                 let start = j;
-                // local copies of what a step reads: the sink (a stream's closure) stores
-                // through pointers the compiler cannot tell apart from the stepper's fields,
-                // which it would then reload after every sample. `P` is copied for up to
+                // local copies of what a step reads (and `Outputs` copies one output's
+                // row): the sink (a stream's closure) stores through pointers the compiler
+                // cannot tell apart from the stepper's fields, which it would then reload
+                // after every sample. `P` is copied for up to
                 // `MAX_COPY_N` states only (callgrind, reused response, instructions a step:
                 // 3 states streamed 73.3 → 66.4, 8 states 247.6 → 228.2; at 16 the copy, 2 KiB
                 // a stretch, cost 691.3 → 704.2)
@@ -559,16 +498,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                     &self.p
                 };
                 let (hi, gq, t0) = (st.xhi, st.gq, grid.t0);
-                let one = match (&self.c[..], &du[..]) {
-                    ([row], [d]) if L == 1 => Some((*row, d[0])),
-                    _ => None,
-                };
-                let mut out = Outputs {
-                    c: &self.c,
-                    du: &du,
-                    y_out: &mut self.y_out,
-                    live: &self.live,
-                };
+                let mut out = Outputs::new(&self.c, &du, &mut self.y_out, &self.live);
                 while j < stop {
                     let next = kernel(p, &xlo, &gq);
                     if strict && any_bad(out.live, &hi, &next) {
@@ -576,15 +506,7 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
                     }
                     xlo = next;
                     j += 1;
-                    let t = t0 + index_f64(j) * dt;
-                    match &one {
-                        // one lane, one output: `Outputs::emit`'s sample, from the copies
-                        Some((row, d)) => {
-                            let x = lane_state(&hi, &xlo, 0);
-                            sink.record_lane(0, t, &x, &[row_times(row, &x, 0) + *d]);
-                        }
-                        None => out.emit(&hi, &xlo, sink, t),
-                    }
+                    out.emit(&hi, &xlo, sink, t0 + index_f64(j) * dt);
                 }
                 st.steps += j - start;
             }
@@ -718,62 +640,6 @@ impl<const N: usize, const L: usize, S: Sampler> Lanes<N, L, S> {
         self.x_out = x;
         &self.x_out
     }
-}
-
-/// What the samples of a lane group are made of besides the state: the rows of `C`, the
-/// lanes' `D u`, a scratch row for the outputs and the live lanes. Borrowed from the stepper
-/// once per stretch of steps, so a stepping loop holds them in registers instead of
-/// reloading them from the stepper after every sample (a sink's stores may alias it).
-struct Outputs<'a, const N: usize, const L: usize> {
-    c: &'a [Cols<N, L>],
-    du: &'a [[f64; L]],
-    /// (the vector, not a slice of it: its address is read only for several outputs)
-    y_out: &'a mut Vec<f64>,
-    live: &'a [bool; L],
-}
-
-impl<const N: usize, const L: usize> Outputs<'_, N, L> {
-    /// Hands the live lanes' samples `(t, X + x̃, C (X + x̃) + D u)` to `sink`.
-    #[inline(always)]
-    fn emit<K: Sink>(&mut self, xhi: &Cols<N, L>, xlo: &Cols<N, L>, sink: &mut K, t: f64) {
-        for l in 0..L {
-            // (one lane: a single run, which ends when its lane fails)
-            if L == 1 || self.live[l] {
-                let x = lane_state(xhi, xlo, l);
-                if let ([row], [d]) = (self.c, self.du) {
-                    // one output (the common case): sizes known to the compiler
-                    sink.record_lane(l, t, &x, &[row_times(row, &x, l) + d[l]]);
-                    continue;
-                }
-                let (c, du) = (self.c, self.du);
-                for r in 0..self.y_out.len().min(c.len()).min(du.len()) {
-                    self.y_out[r] = row_times(&c[r], &x, l) + du[r][l];
-                }
-                sink.record_lane(l, t, &x, &*self.y_out);
-            }
-        }
-    }
-}
-
-/// Lane `l`'s state `X + x̃`, as every sample and every output makes it.
-#[inline(always)]
-fn lane_state<const N: usize, const L: usize>(
-    xhi: &Cols<N, L>,
-    xlo: &Cols<N, L>,
-    l: usize,
-) -> [f64; N] {
-    std::array::from_fn(|i| xhi[i][l] + xlo[i][l])
-}
-
-/// Lane `l`'s `c x` for the output row `row` (`D u` not added), summed in increasing `j`:
-/// one definition for every path that makes an output, so they give the same bits.
-#[inline(always)]
-fn row_times<const N: usize, const L: usize>(row: &Cols<N, L>, x: &[f64; N], l: usize) -> f64 {
-    let mut acc = row[0][l] * x[0];
-    for j in 1..N {
-        acc += row[j][l] * x[j];
-    }
-    acc
 }
 
 impl<const N: usize, const L: usize, S: Sampler> Stepper for Lanes<N, L, S> {
